@@ -77,6 +77,12 @@ def run(case_file: Path = typer.Argument(..., help="Case file (.toml or .yaml)."
         line = f"{r.name}: {r.status}, {r.n_particles} particles, {r.n_steps} steps, " \
                f"{r.wall_time_s:.1f} s, {r.particle_steps_per_s:.3g} particle-steps/s → {r.path}"
         err.print(line, markup=False, highlight=False, soft_wrap=True)
+        if r.forces:
+            f = r.forces
+            err.print(f"  steady forces (t > {f['window_start_s'] * 1e6:.3g} µs): "
+                      f"Fc = {f['Fc']:.1f} ± {f['Fc_std']:.1f} N/mm, "
+                      f"Ft = {f['Ft']:.1f} ± {f['Ft_std']:.1f} N/mm",
+                      markup=False, highlight=False, soft_wrap=True)
         if r.failure_reason:
             err.print(f"  failed: {r.failure_reason}", markup=False, highlight=False,
                       soft_wrap=True)

@@ -7,9 +7,12 @@ import numpy as np
 from . import __version__
 from .case.load import case_to_toml
 from .engine import stepper
+from .engine.health import paired_particles
 from .errors import Unavailable
+from .identify.steady import steady_forces
 from .physics.layout import EPS, M, MAT, MAT_CP, PID, RHO, T, VX, VY, WPL, X, Y
 from .results.h5 import case_hash, write_result
+from .results.xdmf import write_xdmf
 from .scenes import build_scene
 
 
@@ -49,6 +52,7 @@ class CaseResult:
     wall_time_s: float
     particle_steps_per_s: float
     params: dict
+    forces: dict = None   # steady Fc, Ft (N/mm) of a cut
 
     def summary(self):
         d = dict(vars(self))
@@ -56,8 +60,9 @@ class CaseResult:
         return d
 
 
-def run_case(case, out_dir, progress=None):
-    """Run every case of the scene's batch; write one result file each; return CaseResults."""
+def run_case(case, out_dir, progress=None, plots=True):
+    """Run every case of the scene's batch; write one result file (HDF5, its XDMF index and,
+    for a cut, PNG plots) each; return CaseResults."""
     scene = build_scene(case)
     engine = make_engine(case.numerics.engine, scene.options)
     state = scene.state()
@@ -75,10 +80,10 @@ def run_case(case, out_dir, progress=None):
 
     def observe(st, t, step, active, groups):
         derived = engine.derived(state)
-        e = np.zeros(n_cases)
+        e = np.zeros((n_cases, 2))
         for c, sel in enumerate(groups):
             kin, ela = kinetic_energy(st, sel), float(derived[2, sel].sum())
-            e[c] = kin + ela
+            e[c] = kin + ela, scene.work_in(st, sel) if scene.work_in else 0.0
             heat = float((st.s[M, sel] * st.mat[st.iv[MAT, sel], MAT_CP] * st.s[T, sel]).sum())
             if step == 0:
                 heat0[c] = heat
@@ -91,17 +96,24 @@ def run_case(case, out_dir, progress=None):
             r = rows[c]
             r["time"].append(t)
             for name, val in (("kinetic_energy", kin), ("internal_energy", ela),
+                              ("paired_particles", paired_particles(st, sel, scene.dx,
+                                                                    scene.limits)),
                               ("plastic_work", float(st.s[WPL, sel].sum())),
                               ("heat", heat - heat0[c])):
                 r.setdefault(name, []).append(val)
             for name, (_, fn) in scene.histories.items():
-                r.setdefault(name, []).append(fn(st, sel))
+                r.setdefault(name, []).append(fn(st, sel, t))
         return e
 
+    def on_failure(st, c, sel, t, failure):
+        # the state that failed is kept as the last snapshot, to be looked at
+        if not snaps[c] or snaps[c][-1][0] != t:
+            snaps[c].append((t, snapshot_fields(st, sel, engine.derived(state), body_of)))
+
     stats = stepper.run(engine, state, scene.dt, scene.n_steps, n_rows, observe, scene.dx,
-                        progress=progress)
+                        limits=scene.limits, progress=progress, on_failure=on_failure)
     units = {"time": "s", "kinetic_energy": "J/m", "internal_energy": "J/m",
-             "plastic_work": "J/m", "heat": "J/m"}
+             "plastic_work": "J/m", "heat": "J/m", "paired_particles": "1"}
     units.update({k: u for k, (u, _) in scene.histories.items()})
     toml_text = case_to_toml(case)
     results = []
@@ -119,7 +131,17 @@ def run_case(case, out_dir, progress=None):
                      dt_s=scene.dt, wall_time_s=stats.wall_time_s, particle_steps_per_s=pps,
                      **params)
         write_result(path, attrs, rows[c], units, snaps[c])
+        write_xdmf(path)
+        if case.scene == "orthogonal_cut" and plots:
+            from .plots import cutting_plots
+            exp = case.experiment
+            cutting_plots(path, None if exp is None else
+                          {"Fc": exp.Fc_N_per_mm, "Ft": exp.Ft_N_per_mm})
+        forces = None
+        if case.scene == "orthogonal_cut" and rows[c]["time"]:
+            forces = steady_forces(rows[c])
         results.append(CaseResult(name, path, run_c.status, reason, int(counts[c]),
-                                  stats.n_steps, scene.dt, stats.wall_time_s, pps, params))
+                                  stats.n_steps, scene.dt, stats.wall_time_s, pps, params,
+                                  forces))
     return results
 

@@ -153,6 +153,9 @@ class Numerics(Section):
     gradient_correction: bool = False
     return_rtol: Annotated[float, Field(gt=0, lt=1e-2)] = 1e-10
     return_max_iterations: Annotated[int, Field(ge=1, le=1000)] = 50
+    # particles closer than 0.3 dx: stop the run (true) or count them in the `paired_particles`
+    # history (false); unset: the scene's default (false for cutting, true elsewhere)
+    stop_on_pairing: Optional[bool] = None
 
     @model_validator(mode="after")
     def _mass_scaling_not_yet(self):

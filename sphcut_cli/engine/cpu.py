@@ -16,7 +16,7 @@ OPTS = dict(parallel=True, cache=False, error_model="numpy", boundscheck=False)
 @lru_cache(maxsize=None)
 def make_cpu_kernels(options: PhysicsOptions):
     ph = make_physics(options)
-    predict_i, rates_i, correct_i = ph.predict_i, ph.rates_i, ph.correct_i
+    predict_i, rates_i, correct_i, contact_i = ph.predict_i, ph.rates_i, ph.correct_i, ph.contact_i
 
     @njit(**OPTS)
     def predict(s, s0, d, aux, iv, mat, num, dt):
@@ -32,6 +32,11 @@ def make_cpu_kernels(options: PhysicsOptions):
     def correct(s, s0, d, iv, mat, num, dt):
         for i in prange(s.shape[1]):
             correct_i(i, s, s0, d, iv, mat, num, dt)
+
+    @njit(**OPTS)
+    def contact(s, cont, iv, mat, tool, cases, t, dt):
+        for i in prange(s.shape[1]):
+            contact_i(i, s, cont, iv, mat, tool, cases, t, dt)
 
     elastic_energy_density, pressure, von_mises = (ph.elastic_energy_density, ph.pressure,
                                                    ph.von_mises)
@@ -50,7 +55,7 @@ def make_cpu_kernels(options: PhysicsOptions):
             out[2, i] = s[M, i] / s[RHO, i] * elastic_energy_density(
                 p, mat[m, MAT_K], s[SXX, i], s[SXY, i], s[SYY, i], s[SZZ, i], mat[m, MAT_G])
 
-    return predict, rates, correct, derived
+    return predict, rates, correct, contact, derived
 
 
 class CpuEngine:
@@ -60,7 +65,8 @@ class CpuEngine:
 
     def __init__(self, options: PhysicsOptions):
         self.options = options
-        self.predict, self.rates, self.correct, self._derived = make_cpu_kernels(options)
+        (self.predict, self.rates, self.correct, self.contact,
+         self._derived) = make_cpu_kernels(options)
 
     def prepare(self, state):
         n, g = state.n, state.grid
@@ -79,13 +85,17 @@ class CpuEngine:
             setattr(state, k, buf)
             self.spare[k] = cur
 
-    def step(self, state, dt):
-        """One midpoint predictor–corrector step of every case in the batch."""
+    def step(self, state, dt, t=0.0):
+        """One midpoint predictor–corrector step from t to t + dt of every case in the batch,
+        then the tool contact at t + dt (its forces act in the next step)."""
         self.sort(state)
         self.predict(state.s, state.s0, state.d, state.aux, state.iv, state.mat, state.num, dt)
         self.rates(state.s, state.aux, state.cont, state.iv, self.start, self.gi, state.mat,
                    state.num, state.d)
         self.correct(state.s, state.s0, state.d, state.iv, state.mat, state.num, dt)
+        if self.options.contact:
+            self.contact(state.s, state.cont, state.iv, state.mat, state.tool, state.cases,
+                         t + dt, dt)
 
     def host(self, state):
         return state

@@ -22,6 +22,9 @@ class HealthLimits:
     # mechanical energy above (1 + this) × (E0 + work in); the measured energy omits the
     # artificial-stress potential, which swings by ~10 % in the plate test, hence 0.25
     energy_growth: float = 0.25
+    # False: pairs closer than min_spacing are counted (the `paired_particles` history), not fatal;
+    # for cutting, where single pairs form at the tool edge's stagnation point and the run goes on
+    spacing_fatal: bool = True
 
 
 @dataclass
@@ -78,7 +81,7 @@ def check_case(st, sel, grid, dx, limits, energy, energy_budget, t, step):
                        t, step, _where(st, idx))
     moving = (iv[FLAGS, sel] & FIXED_VELOCITY) == 0
     near = (st.aux[MINDIST, sel] < limits.min_spacing_fraction * dx) & moving
-    if near.any():
+    if limits.spacing_fatal and near.any():
         idx = sel[near]
         dmin = st.aux[MINDIST, sel].min()
         return Failure("spacing_collapse", f"particles closer than {limits.min_spacing_fraction}"
@@ -90,6 +93,12 @@ def check_case(st, sel, grid, dx, limits, energy, energy_budget, t, step):
                        f"{energy_budget:.4g} J/m put in by more than "
                        f"{100 * limits.energy_growth:.0f} %", t, step)
     return None
+
+
+def paired_particles(st, sel, dx, limits):
+    """How many moving particles of sel have a neighbour closer than min_spacing_fraction × dx."""
+    moving = (st.iv[FLAGS, sel] & FIXED_VELOCITY) == 0
+    return int(((st.aux[MINDIST, sel] < limits.min_spacing_fraction * dx) & moving).sum())
 
 
 def case_index(st, n_cases):

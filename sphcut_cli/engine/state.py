@@ -4,8 +4,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..physics.layout import (
-    CASE, FLAGS, M, MAT, N_AUX, N_CONTACT, N_INT, N_NUM, N_RATES, N_STATE, PID, RHO, T, VX, VY,
-    X, Y,
+    CASE, FLAGS, M, MAT, N_AUX, N_CONTACT, N_CP, N_INT, N_NUM, N_RATES, N_STATE, N_TOOL, PID, RHO,
+    T, VX, VY, X, Y,
 )
 
 
@@ -58,13 +58,22 @@ class State:
     mat: np.ndarray    # material table
     num: np.ndarray    # numerical constants
     grid: Grid
+    tool: np.ndarray = None    # rigid tool (layout TOOL_*), zeros when there is none
+    cases: np.ndarray = None   # per-case friction parameters [case, CP_*]
+
+    def __post_init__(self):
+        if self.tool is None:
+            self.tool = np.zeros(N_TOOL)
+        if self.cases is None:
+            self.cases = np.zeros((self.grid.n_cases, N_CP))
 
     @property
     def n(self):
         return self.s.shape[1]
 
     @classmethod
-    def from_particles(cls, x, y, vx, vy, rho, mass, T0, material, flags, case, mat, num, grid):
+    def from_particles(cls, x, y, vx, vy, rho, mass, T0, material, flags, case, mat, num, grid,
+                       tool=None, cases=None):
         n = len(x)
         s = np.zeros((N_STATE, n))
         s[X], s[Y], s[VX], s[VY], s[RHO], s[M], s[T] = x, y, vx, vy, rho, mass, T0
@@ -76,7 +85,9 @@ class State:
         aux = np.zeros((N_AUX, n))
         return cls(s, np.zeros((N_RATES, n)), d, aux,
                    np.zeros((N_CONTACT, n)), iv, np.ascontiguousarray(mat, dtype=np.float64),
-                   np.ascontiguousarray(num, dtype=np.float64), grid)
+                   np.ascontiguousarray(num, dtype=np.float64), grid,
+                   None if tool is None else np.ascontiguousarray(tool, dtype=np.float64),
+                   None if cases is None else np.ascontiguousarray(cases, dtype=np.float64))
 
     def by_id(self):
         """Permutation that puts particles back in their original (id) order."""

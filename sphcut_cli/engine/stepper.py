@@ -34,25 +34,28 @@ def output_steps(n_steps, n_rows):
     return sorted(set(int(round(k * n_steps / n_rows)) for k in range(1, n_rows + 1)))
 
 
-def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), progress=None):
+def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), progress=None,
+        on_failure=None):
     """Advance state for n_steps of dt; call observe(host, t, step, active, groups) at each row,
     groups being the particle indices of each case.
 
-    observe returns the mechanical energy of each case (J/m), checked against the initial energy.
-    Cases that fail are reported and no longer observed; the run stops when none is left.
+    observe returns, per case, the mechanical energy and the work done on the case from outside
+    so far (J/m); the energy is checked against the initial energy plus that work.
+    Cases that fail are reported (on_failure(host, case, sel, t, failure) sees the state that
+    failed) and no longer observed; the run stops when none is left.
     """
     n_cases = state.grid.n_cases
     stats = RunStats(cases=[CaseRun() for _ in range(n_cases)])
     engine.prepare(state)
     host = engine.host(state)
-    e0 = np.asarray(observe(host, 0.0, 0, _active(stats), case_index(host, n_cases)), float)
+    e0 = np.asarray(observe(host, 0.0, 0, _active(stats), case_index(host, n_cases)), float)[:, 0]
     rows = output_steps(n_steps, n_rows)
     t_start = time.perf_counter()
     t_timed, timed_steps = None, 0   # throughput excludes step 1 (JIT compilation)
     step = 0
     for row_step in rows:
         while step < row_step:
-            engine.step(state, dt)
+            engine.step(state, dt, step * dt)
             step += 1
             if t_timed is None:
                 t_timed = time.perf_counter()
@@ -62,13 +65,16 @@ def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), 
         host = engine.host(state)
         active = _active(stats)
         groups = case_index(host, n_cases)
-        energy = np.asarray(observe(host, t, step, active, groups), dtype=float)
+        energy, work_in = np.asarray(observe(host, t, step, active, groups), dtype=float).T
         for c, sel in enumerate(groups):
             if not active[c]:
                 continue
-            fail = check_case(host, sel, state.grid, dx, limits, energy[c], e0[c], t, step)
+            fail = check_case(host, sel, state.grid, dx, limits, energy[c], e0[c] + work_in[c],
+                              t, step)
             if fail is not None:
                 stats.cases[c] = CaseRun("failed", fail)
+                if on_failure is not None:
+                    on_failure(host, c, sel, t, fail)
         if progress is not None:
             progress(step, n_steps)
         if not any(_active(stats)):

@@ -30,6 +30,7 @@ class PhysicsOptions:
     plasticity: bool = True
     artificial_stress: bool = True
     gradient_correction: bool = False
+    contact: bool = False          # a rigid analytic tool (cutting)
 
 
 @lru_cache(maxsize=None)
@@ -52,12 +53,14 @@ def make_scalar_physics(precision="float64"):
 
 @lru_cache(maxsize=None)
 def make_physics(options: PhysicsOptions):
-    """Scalar physics plus the per-particle bodies (rates_i, predict_i, correct_i) for options."""
+    """Scalar physics plus the per-particle bodies (rates_i, predict_i, correct_i, contact_i)."""
     from .rates import make_rates_i
+    from .tool_contact import make_contact_i
     from .update import make_update_i
 
     ns = SimpleNamespace(**vars(make_scalar_physics(options.precision)))
     ns.options = options
     ns.rates_i = make_rates_i(ns, options)
     ns.predict_i, ns.correct_i = make_update_i(ns, options)
+    ns.contact_i = make_contact_i(ns)
     return ns

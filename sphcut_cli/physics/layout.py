@@ -16,9 +16,11 @@ N_RATES = 10
 P, C, RXX, RXY, RYY, MINDIST = range(6)
 N_AUX = 6
 
-# contact: normal force, friction force (also the friction history), friction heat power
-FNX, FNY, FTX, FTY, QFR, GAP = range(6)
-N_CONTACT = 6
+# contact, per workpiece particle: normal and friction force on it [N/m] (the friction force is
+# also the elastic–plastic history), and running sums kept per particle so that no step needs a
+# reduction: impulse Σ f dt [N s/m], friction work Σ |f_t||v_t| dt and the heat sent to the tool [J/m]
+FNX, FNY, FTX, FTY, IMPX, IMPY, WFR, QTOOL = range(8)
+N_CONTACT = 8
 
 # integer columns: iv[field, i]
 CASE, MAT, FLAGS, PID, CELL, STATUS = range(6)
@@ -28,6 +30,18 @@ N_INT = 6
 FIXED_VELOCITY = 1
 FIXED_TEMPERATURE = 2
 TOOL = 4  # thermal-only particle moved rigidly with the tool
+
+# rigid analytic tool: tool[field] — geometry (physics.contact.tool_geometry, tip at the origin),
+# tip position at t = 0 [m], speed along +x [m/s], penalty α_c, friction heat fraction η and the
+# share of that heat sent to the tool
+TOOL_GEOMETRY = 11
+TOOL_X0, TOOL_Y0, TOOL_SPEED, TOOL_ALPHA, TOOL_ETA, TOOL_SHARE = range(11, 17)
+N_TOOL = 17
+
+# per-case friction parameters: cases[case, field]; law 0 = Eq. (2) μ(T), 1 = Eq. (1) constant μ
+CP_MU0, CP_Q, CP_MU, CP_LAW = range(4)
+N_CP = 4
+LAW_TEMPERATURE, LAW_COULOMB = 0, 1
 
 # status codes (per particle; 0 = good)
 RETURN_MAPPING_FAILED = 1

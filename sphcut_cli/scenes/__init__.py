@@ -1,13 +1,16 @@
 """Scene builders: turn a validated case into particles, materials and numerics (SI)."""
-from ..errors import Unavailable
+from dataclasses import replace
 
 
-def build_scene(case):
-    """The Scene for a case (a batch of one unless the scene supports more)."""
-    from . import heat, plate, rings
-    builders = {"oscillating_plate": plate.build, "rings": rings.build,
-                "heat_step": heat.build, "heat_contact": heat.build}
-    if case.scene not in builders:
-        raise Unavailable(f"scene: the {case.scene!r} scene has not landed yet (issue #4); "
-                          f"the case file is valid")
-    return builders[case.scene](case)
+def build_scene(case, points=None):
+    """The Scene for a case: a batch of one, or of the grid points [(μ0, q), …] for a cut."""
+    from . import cutting, heat, plate, rings
+    if case.scene == "orthogonal_cut":
+        scene = cutting.build(case, points)
+    else:
+        builders = {"oscillating_plate": plate.build, "rings": rings.build,
+                    "heat_step": heat.build, "heat_contact": heat.build}
+        scene = builders[case.scene](case)
+    if case.numerics.stop_on_pairing is not None:
+        scene.limits = replace(scene.limits, spacing_fatal=case.numerics.stop_on_pairing)
+    return scene

@@ -4,6 +4,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..engine.health import HealthLimits
 from ..engine.state import Grid, State
 from ..physics.build import PhysicsOptions
 from ..physics.eos import bulk_modulus, shear_modulus
@@ -92,9 +93,13 @@ class Scene:
     n_steps: int
     options: PhysicsOptions
     n_cases: int = 1
-    histories: dict = field(default_factory=dict)   # name -> (units, fn(state, sel) -> float)
+    histories: dict = field(default_factory=dict)   # name -> (units, fn(state, sel, t) -> float)
     case_params: list = field(default_factory=lambda: [{}])
     body: np.ndarray = None   # body index per particle (result field `body`)
+    tool: np.ndarray = None   # rigid tool (layout TOOL_*), cutting only
+    cases: np.ndarray = None  # per-case friction parameters [case, CP_*]
+    work_in: object = None    # fn(state, sel) -> work done on the case from outside [J/m]
+    limits: HealthLimits = HealthLimits()
 
     def __post_init__(self):
         if self.body is None:
@@ -108,7 +113,7 @@ class Scene:
         grid = Grid.covering(*self.box, cell_size=2.0 * self.h, n_cases=self.n_cases)
         return State.from_particles(self.x, self.y, self.vx, self.vy, self.rho, self.mass,
                                     self.T, self.material, self.flags, self.case, self.mat,
-                                    self.num, grid)
+                                    self.num, grid, self.tool, self.cases)
 
 
 def uniform_scene(name, x, y, dx, mat, material, num, options, dt, t_end, box, **kw):

@@ -1,0 +1,1 @@
+"""Identification: steady-state forces, error measures, the spline error surface, the optimum."""

@@ -1,0 +1,87 @@
+"""PNG plots of a result file: force histories (Fc, Ft against the experiment) and particle fields
+(plastic strain, temperature, von Mises stress) at the stored snapshot times, like the paper's
+Figs. 5–7. Reads result files only; knows nothing of the engine."""
+from pathlib import Path
+
+from .results.h5 import read_result
+
+FIELD_LABELS = {"eps_pl": ("equivalent plastic strain", "1", "viridis"),
+                "T": ("temperature", "K", "inferno"),
+                "mises": ("von Mises stress", "MPa", "plasma")}
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def force_plot(path, out, experiment=None):
+    """Fc and Ft (N/mm) against time; dashed lines at the measured forces when given."""
+    plt = _pyplot()
+    attrs, hist, _ = read_result(path)
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
+    t_us = hist["time"] * 1e6
+    for name, colour in (("Fc", "C0"), ("Ft", "C1")):
+        ax.plot(t_us, hist[name], colour, label=f"{name} (simulated)")
+        if experiment is not None:
+            ax.axhline(experiment[name], color=colour, ls="--", lw=1,
+                       label=f"{name} measured {experiment[name]:g} N/mm")
+    ax.set_xlabel("time (µs)")
+    ax.set_ylabel("force per width (N/mm)")
+    title = attrs.get("name", Path(path).stem)
+    if "mu0" in attrs:
+        title += f"  μ0 = {attrs['mu0']:.3g}, q = {attrs['q']:.3g}"
+    ax.set_title(f"{title}  [{attrs['status']}]")
+    ax.legend(fontsize=8, loc="lower right")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+    return out
+
+
+def field_plot(path, out, names=("eps_pl", "T"), snapshots=None):
+    """One row per snapshot, one column per field: particles coloured by the field."""
+    plt = _pyplot()
+    attrs, _, snaps = read_result(path)
+    if snapshots is None:
+        snapshots = range(len(snaps))
+    snapshots = [k for k in snapshots if k < len(snaps)]
+    if not snapshots:
+        return None
+    fig, axes = plt.subplots(len(snapshots), len(names), squeeze=False, dpi=110,
+                             figsize=(5.0 * len(names), 2.6 * len(snapshots)))
+    last = snaps[snapshots[-1]][1]
+    lim = (last["x"].min(), last["x"].max(), last["y"].min(), last["y"].max())
+    for row, k in enumerate(snapshots):
+        t, f = snaps[k]
+        for col, name in enumerate(names):
+            label, unit, cmap = FIELD_LABELS[name]
+            v = f[name] * (1e-6 if name == "mises" else 1.0)
+            ax = axes[row, col]
+            work = f["body"] == 0
+            ax.scatter(f["x"][~work] * 1e3, f["y"][~work] * 1e3, s=1, c="0.75", lw=0)
+            sc = ax.scatter(f["x"][work] * 1e3, f["y"][work] * 1e3, s=2, c=v[work], cmap=cmap,
+                            lw=0)
+            fig.colorbar(sc, ax=ax, label=f"{label} ({unit})", shrink=0.9)
+            ax.set_aspect("equal")
+            ax.set_xlim(lim[0] * 1e3, lim[1] * 1e3)
+            ax.set_ylim(lim[2] * 1e3, lim[3] * 1e3)
+            ax.set_title(f"t = {t * 1e6:.1f} µs", fontsize=9)
+            ax.set_xlabel("x (mm)", fontsize=8)
+            ax.set_ylabel("y (mm)", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+    return out
+
+
+def cutting_plots(path, experiment=None):
+    """The force and field PNGs beside a cutting result file; returns their paths."""
+    path = Path(path)
+    forces = force_plot(path, path.with_name(path.stem + "-forces.png"), experiment)
+    fields = field_plot(path, path.with_name(path.stem + "-fields.png"))
+    return [p for p in (forces, fields) if p is not None]
+

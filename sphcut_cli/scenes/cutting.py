@@ -1,0 +1,165 @@
+"""Orthogonal cutting (method.md §3): a Ti6Al4V workpiece, a rigid analytic tool moving along +x,
+optionally thermal tool particles; a batch of cases, one per (μ0, q) point.
+
+Workpiece: a node lattice on [0, l_x] × [0, l_y], `particles_over_height` rows. The bottom row and
+the far-end column are fixed and held at Tr, and so is the lower half of the entry face (x = 0).
+"""
+import math
+
+import numpy as np
+
+from ..physics.build import PhysicsOptions
+from ..physics.contact import lowest_point_offset, tool_geometry
+from ..physics.layout import (
+    CASE, CP_LAW, CP_MU, CP_MU0, CP_Q, FIXED_TEMPERATURE, FIXED_VELOCITY, IMPX, IMPY, LAW_COULOMB,
+    LAW_TEMPERATURE, N_CP, N_TOOL, QTOOL, TOOL_ALPHA, TOOL_ETA, TOOL_GEOMETRY, TOOL_SHARE,
+    TOOL_SPEED, TOOL_X0, TOOL_Y0, WFR,
+)
+from ..engine.health import HealthLimits
+from .common import Scene, material_row, mechanical_time_step, numerics_row, thermal_time_step
+
+TOOL_SIZE_OVER_HEIGHT = 1.5   # thermal tool particles fill this × l_y back and up from the edge
+WORKPIECE, TOOL = 0, 1        # material and body indices
+
+
+def front_x(geom, y):
+    """x of the tool's foremost surface point at heights y (tool frame, tip at the origin) [m]."""
+    nrx, nry = geom[0], geom[1]
+    trx, tr_y = geom[4], geom[5]
+    cx, cy, r = geom[8], geom[9], geom[10]
+    y = np.asarray(y, dtype=float)
+    on_rake = cx + (r - (y - cy) * nry) / nrx
+    above = (on_rake - cx) * trx + (y - cy) * tr_y >= 0.0
+    on_arc = cx + np.sqrt(np.maximum(r * r - (y - cy) ** 2, 0.0))
+    return np.where(above, on_rake, on_arc)
+
+
+def tool_particles(geom, gap_fn, y_low, dx, size):
+    """Lattice points at least dx/2 inside the tool, within `size` back and up of its front and
+    lowest point (tool frame); returns x, y and the far-face mask (back face and top face)."""
+    top = y_low + size
+    ys = np.arange(y_low + 0.5 * dx, top, dx)
+    x_front = float(front_x(geom, ys).max())
+    xs = x_front - (np.arange(int(math.ceil(size / dx))) + 0.5) * dx
+    X, Y = np.meshgrid(xs, ys)
+    X, Y = X.ravel(), Y.ravel()
+    inside = np.array([gap_fn(px, py, geom)[0] <= -0.5 * dx for px, py in zip(X, Y)])
+    X, Y = X[inside], Y[inside]
+    far = (X < xs.min() + 0.5 * dx) | (Y > ys.max() - 0.5 * dx)
+    return X, Y, far
+
+
+def friction_table(case, points):
+    """cases[c] = (μ0, q, μ, law) for each grid point (μ0, q)."""
+    fr = case.friction
+    law = LAW_COULOMB if fr.law == "coulomb" else LAW_TEMPERATURE
+    table = np.zeros((len(points), N_CP))
+    for c, (mu0, q) in enumerate(points):
+        table[c, CP_MU0], table[c, CP_Q], table[c, CP_MU], table[c, CP_LAW] = mu0, q, fr.mu, law
+    return table
+
+
+def build(case, points=None):
+    """The cutting scene for the grid points [(μ0, q), …] (default: the case's own friction)."""
+    from ..physics.build import make_scalar_physics
+    if points is None:
+        points = [(case.friction.mu0, case.friction.q)]
+    wp, m, jc, tl, cut = (case.workpiece, case.workpiece.material, case.workpiece.material.johnson_cook,
+                          case.tool, case.cut)
+    height, length = wp.height_mm * 1e-3, wp.length_mm * 1e-3
+    depth, l_cut, speed = cut.depth_mm * 1e-3, cut.length_mm * 1e-3, cut.speed_m_per_min / 60.0
+    dx = height / (wp.particles_over_height - 1)
+    nx = int(round(length / dx)) + 1
+    xs, ys = np.arange(nx) * dx, np.arange(wp.particles_over_height) * dx
+    X, Y = np.meshgrid(xs, ys)
+    x, y = X.ravel(), Y.ravel()
+    T_ref = m.reference_temperature_K
+    fixed = (y < 0.5 * dx) | (x > xs[-1] - 0.5 * dx) | ((x < 0.5 * dx) & (y < 0.5 * height))
+    flags = np.where(fixed, FIXED_VELOCITY | FIXED_TEMPERATURE, 0).astype(np.int64)
+    material = np.full(len(x), WORKPIECE, dtype=np.int64)
+    vx = np.zeros(len(x))
+
+    workpiece_row = material_row(
+        m.density_kg_m3, m.youngs_modulus_GPa * 1e9, m.poisson_ratio, m.conductivity_W_per_mK,
+        m.specific_heat_J_per_kgK,
+        (jc.A_MPa * 1e6, jc.B_MPa * 1e6, jc.C, jc.m, jc.n, jc.reference_strain_rate_per_s),
+        T_ref, m.melting_temperature_K, m.plastic_heat_fraction)
+    tool_row = material_row(tl.density_kg_m3, conductivity=tl.conductivity_W_per_mK,
+                            specific_heat=tl.specific_heat_J_per_kgK, T_ref=T_ref,
+                            mechanical=False)
+    mat = np.array([workpiece_row, tool_row])
+
+    geom = tool_geometry(tl.rake_angle_deg, tl.clearance_angle_deg, tl.edge_radius_mm * 1e-3)
+    y_low = height - depth                              # lowest tool point, workpiece frame
+    tip_y = y_low - lowest_point_offset(geom)
+    band = np.linspace(y_low, height, 2001) - tip_y
+    tip_x = -dx - float(front_x(geom, band).max())      # foremost point one spacing clear
+    travel = l_cut + dx
+    size = TOOL_SIZE_OVER_HEIGHT * height
+    if tl.thermal:
+        gap_fn = make_scalar_physics("float64").tool_gap
+        tx, ty, far = tool_particles(geom, gap_fn, lowest_point_offset(geom), dx, size)
+        x, y = np.concatenate([x, tx + tip_x]), np.concatenate([y, ty + tip_y])
+        flags = np.concatenate([flags, np.where(far, FIXED_TEMPERATURE, 0)]).astype(np.int64)
+        material = np.concatenate([material, np.full(len(tx), TOOL, dtype=np.int64)])
+        vx = np.concatenate([vx, np.full(len(tx), speed)])   # moved rigidly: no forces act
+
+    tool = np.zeros(N_TOOL)
+    tool[:TOOL_GEOMETRY] = geom
+    tool[TOOL_X0], tool[TOOL_Y0], tool[TOOL_SPEED] = tip_x, tip_y, speed
+    tool[TOOL_ALPHA] = case.numerics.contact_stiffness
+    tool[TOOL_ETA] = case.friction.heat_fraction
+    tool[TOOL_SHARE] = case.friction.heat_to_tool_fraction
+
+    num = numerics_row(case.numerics, dx)
+    conduction = case.numerics.heat_conduction
+    options = PhysicsOptions(precision=case.numerics.precision, conduction=conduction,
+                             plasticity=True,
+                             artificial_stress=case.numerics.artificial_stress.epsilon > 0,
+                             gradient_correction=case.numerics.gradient_correction, contact=True)
+    dt = mechanical_time_step(case.numerics, num[0], mat, speed)
+    if conduction:
+        dt = min(dt, thermal_time_step(case.numerics, dx, mat))
+    n_steps = max(int(math.ceil(travel / speed / dt - 1e-9)), 1)
+    dt = travel / speed / n_steps
+
+    B, n1 = len(points), len(x)
+    rho1 = mat[material, 0]
+    margin = 4 * dx
+    box = (tip_x - size - margin, -margin, length + margin,
+           height + l_cut + size + margin)
+    return Scene(
+        name=case.name, x=np.tile(x, B), y=np.tile(y, B), vx=np.tile(vx, B), vy=np.zeros(B * n1),
+        rho=np.tile(rho1, B), mass=np.tile(rho1 * dx * dx, B), T=np.full(B * n1, T_ref),
+        material=np.tile(material, B), flags=np.tile(flags, B),
+        case=np.repeat(np.arange(B), n1), mat=mat, num=num, box=box, dx=dx, dt=dt,
+        n_steps=n_steps, options=options, n_cases=B, histories=_histories(speed, B),
+        case_params=[{"mu0": float(mu0), "q": float(q)} for mu0, q in points],
+        body=np.tile(material, B), tool=tool, cases=friction_table(case, points),
+        work_in=lambda st, sel: speed * float(st.cont[IMPX, sel].sum()),
+        limits=HealthLimits(spacing_fatal=False))
+
+
+def _histories(speed, n_cases):
+    """Fc, Ft as interval averages (impulse change over the interval, N/mm) and the contact
+    energies (J/m), per case."""
+    last = {c: (0.0, 0.0, 0.0) for c in range(n_cases)}   # case -> (t, Σ impulse x, Σ impulse y)
+    force = {}
+
+    def interval_force(st, sel, t):
+        c = int(st.iv[CASE, sel[0]])
+        if (c, t) not in force:
+            t0, ix0, iy0 = last[c]
+            ix, iy = float(st.cont[IMPX, sel].sum()), float(st.cont[IMPY, sel].sum())
+            # force on the workpiece per metre of depth; Fc opposes the tool, Ft pushes it up
+            force[c, t] = ((ix - ix0) / (t - t0) * 1e-3, -(iy - iy0) / (t - t0) * 1e-3)
+            last[c] = (t, ix, iy)
+        return force[c, t]
+
+    return {
+        "Fc": ("N/mm", lambda st, sel, t: interval_force(st, sel, t)[0]),
+        "Ft": ("N/mm", lambda st, sel, t: interval_force(st, sel, t)[1]),
+        "tool_work": ("J/m", lambda st, sel, t: speed * float(st.cont[IMPX, sel].sum())),
+        "friction_work": ("J/m", lambda st, sel, t: float(st.cont[WFR, sel].sum())),
+        "heat_to_tool": ("J/m", lambda st, sel, t: float(st.cont[QTOOL, sel].sum())),
+    }
