@@ -85,3 +85,34 @@ def cutting_plots(path, experiment=None):
     fields = field_plot(path, path.with_name(path.stem + "-fields.png"))
     return [p for p in (forces, fields) if p is not None]
 
+
+
+def fit_plot(body, out):
+    """The spline error surface δF̂(μ0, q) with the grid samples and the optimum (fit.json body)."""
+    import numpy as np
+
+    from .identify.surface import relative_errors, spline
+    plt = _pyplot()
+    mu0, q = np.array(body["mu0_grid"]), np.array(body["q_grid"])
+    err = np.zeros((len(mu0), len(q)))
+    for p in body["points"]:
+        i, j = divmod(p["index"], len(q))
+        err[i, j] = p["err_F"]
+    mq, qq = np.linspace(mu0[0], mu0[-1], 200), np.linspace(q[0], q[-1], 200)
+    surf = spline(mu0, q, err)(mq, qq)
+    fig, ax = plt.subplots(figsize=(6, 4.5), dpi=120)
+    cs = ax.contourf(qq, mq, surf * 100, levels=30, cmap="viridis")
+    fig.colorbar(cs, ax=ax, label="δF̂ (%)")
+    Q, MU = np.meshgrid(q, mu0)
+    ax.plot(Q.ravel(), MU.ravel(), "w.", ms=6, label="simulated grid points")
+    ax.plot(body["q"], body["mu0"], "r*", ms=14,
+            label=f"optimum μ0 = {body['mu0']:.3g}, q = {body['q']:.3g} "
+                  f"(δF̂ = {100 * body['err_F']:.1f} %)")
+    ax.set_xlabel("q")
+    ax.set_ylabel("μ0")
+    ax.set_title(f"{body['case_name']}: cubic-spline error surface")
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+    return out

@@ -60,10 +60,11 @@ class CaseResult:
         return d
 
 
-def run_case(case, out_dir, progress=None, plots=True):
-    """Run every case of the scene's batch; write one result file (HDF5, its XDMF index and,
-    for a cut, PNG plots) each; return CaseResults."""
-    scene = build_scene(case)
+def run_case(case, out_dir, progress=None, plots=True, points=None, names=None):
+    """Run every case of the scene's batch — for a cut, the grid points [(μ0, q), …] (default:
+    the case's own friction) — and write one result file each (HDF5, its XDMF index and, for a
+    cut, PNG plots), named names[c] (default: the case name); return CaseResults."""
+    scene = build_scene(case, points)
     engine = make_engine(case.numerics.engine, scene.options)
     state = scene.state()
     n_cases = scene.n_cases
@@ -121,7 +122,7 @@ def run_case(case, out_dir, progress=None, plots=True):
     for c in range(n_cases):
         run_c = stats.cases[c]
         params = scene.case_params[c]
-        name = case.name if n_cases == 1 else f"{case.name}-{c}"
+        name = names[c] if names else (case.name if n_cases == 1 else f"{case.name}-{c}")
         path = Path(out_dir) / f"{name}.h5"
         reason = run_c.failure.reason() if run_c.failure else ""
         pps = stats.particle_steps_per_s

@@ -58,22 +58,26 @@ def make_plasticity(F, deviator_norm):
         """Eq. (8) radial return: solve g(Δλ) = ‖S_tr‖ − 2GΔλ − √⅔ σ_y(ε̄ + √⅔Δλ, √⅔Δλ/dt, T) = 0.
 
         G [Pa], S trial deviator [Pa], eps [-], T [K], dt [s]. Safeguarded Newton (analytic slope,
-        bisection when a step leaves the bracket), relative tolerance rtol on Δλ, at most maxit
-        iterations. Returns (sxx, sxy, syy, szz, Δε̄, σ_y, failed).
+        bisection when a step leaves the bracket) in [0, the perfectly plastic Δλ] (σ_y grows
+        with Δλ), converged when |g| ≤ rtol ‖S_tr‖ or the bracket is below rtol of Δλ, at most
+        maxit iterations. Returns (sxx, sxy, syy, szz, Δε̄, σ_y, failed).
         """
         norm = deviator_norm(sxx, sxy, syy, szz)
         sy0 = flow_stress(jc, eps, zero, T)
         if s32 * norm <= sy0:
             return sxx, sxy, syy, szz, zero, sy0, False
         lo = zero
-        hi = norm / (two * G)
-        dl = (norm - s23 * sy0) / (two * G)
+        hi = (norm - s23 * sy0) / (two * G)
+        dl = hi
         failed = True
         sy = sy0
         for _ in range(maxit):
             de = s23 * dl
             sy = flow_stress(jc, eps + de, de / dt, T)
             g = norm - two * G * dl - s23 * sy
+            if abs(g) <= rtol * norm:
+                failed = False
+                break
             if g > zero:
                 lo = dl
             else:

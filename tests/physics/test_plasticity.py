@@ -76,3 +76,16 @@ def test_pure_shear_yields_at_sigma_y_over_root_3():
 def test_return_failure_is_flagged_not_swallowed():
     out = ph.radial_return(JC, G, 0.0, 5e9, 0.0, 0.0, 0.0, 300.0, 1e-9, 1e-15, 1)
     assert out[6]
+
+
+@pytest.mark.parametrize("eps", [0.0, 1.6e-8, 1e-3, 0.5])
+@pytest.mark.parametrize("over", [1.0 + 1e-9, 1.0001, 1.5, 3.0])
+def test_return_converges_at_first_yield_and_nanosecond_steps(eps, over):
+    # a cutting step is ~1 ns; at ε̄ → 0 the slope n B ε̄^(n−1) is near-singular (the default
+    # case once failed here, at ε̄ = 1.6e-8 just past yield)
+    sy0 = ph.flow_stress(JC, eps, 0.0, 300.0)
+    sxy = over * sy0 / math.sqrt(3.0)              # pure shear: von Mises = √3 |S_xy|
+    sxx, sxy, syy, szz, de, sy, failed = ph.radial_return(JC, G, 0.0, sxy, 0.0, 0.0, eps, 300.0,
+                                                          1e-9, 1e-10, 50)
+    assert not failed
+    assert ph.von_mises(sxx, sxy, syy, szz) == pytest.approx(sy, rel=1e-8)

@@ -1,0 +1,128 @@
+"""The μ0–q sweep: expand the grid, pick this shard's points, skip those already done, run the rest
+in batches (one engine state per batch), keep a manifest. No numerics here.
+
+Resume: a point is done when its result file exists with status "complete" (or "failed": a
+deterministic failure is not retried unless asked) and the same case hash, μ0 and q. Result files
+are written atomically, so a killed sweep leaves only whole files behind.
+"""
+import json
+import os
+import re
+import socket
+from dataclasses import dataclass
+from pathlib import Path
+
+import h5py
+
+from .case.load import case_to_toml
+from .results.h5 import case_hash
+
+MANIFEST = "manifest.json"
+
+
+class SweepError(Exception):
+    """Bad sweep arguments: one line."""
+
+
+@dataclass(frozen=True)
+class Point:
+    index: int
+    mu0: float
+    q: float
+
+    def file_name(self, case_name):
+        return f"{case_name}_{self.index:03d}_mu0-{self.mu0:.6g}_q-{self.q:.6g}.h5"
+
+
+def grid_points(case):
+    """All (μ0, q) points of the case's grid, μ0-major, with their index."""
+    mu0s, qs = case.sweep.axis("mu0"), case.sweep.axis("q")
+    return [Point(i * len(qs) + j, float(m), float(q))
+            for i, m in enumerate(mu0s) for j, q in enumerate(qs)]
+
+
+def parse_shard(text):
+    """'K/N' (1 ≤ K ≤ N) → (K, N); None → (1, 1)."""
+    if text is None:
+        return 1, 1
+    m = re.fullmatch(r"\s*(\d+)\s*/\s*(\d+)\s*", text)
+    if not m or not (1 <= int(m.group(1)) <= int(m.group(2))):
+        raise SweepError(f"--shard: expected K/N with 1 ≤ K ≤ N (e.g. 2/5), got {text!r}")
+    return int(m.group(1)), int(m.group(2))
+
+
+def shard_points(points, k, n):
+    """Shard k of n (1-based): every n-th point starting at k − 1, so shards balance."""
+    return [p for p in points if p.index % n == k - 1]
+
+
+def existing_status(path, digest, point):
+    """Status of a result file for this case and point, or None if absent or not this point's."""
+    try:
+        with h5py.File(path, "r") as f:
+            a = f.attrs
+            if (a.get("case_hash") != digest or float(a.get("mu0", -1)) != point.mu0
+                    or float(a.get("q", -1)) != point.q):
+                return None
+            status = a.get("status")
+            return status.decode() if isinstance(status, bytes) else str(status)
+    except (OSError, KeyError):
+        return None
+
+
+def write_manifest(out_dir, case, digest, points):
+    """DIR/manifest.json, written atomically: the case, the grid and each point's file and
+    status, read from the result files themselves (so concurrent shards never disagree)."""
+    path = Path(out_dir) / MANIFEST
+    statuses = {p.index: existing_status(Path(out_dir) / p.file_name(case.name), digest, p)
+                for p in points}
+    body = {"case_name": case.name, "case_hash": digest, "case_toml": case_to_toml(case),
+            "experiment": None if case.experiment is None else
+            {"Fc_N_per_mm": case.experiment.Fc_N_per_mm,
+             "Ft_N_per_mm": case.experiment.Ft_N_per_mm},
+            "mu0": case.sweep.axis("mu0"), "q": case.sweep.axis("q"),
+            "points": [{"index": p.index, "mu0": p.mu0, "q": p.q,
+                        "file": p.file_name(case.name), "status": statuses.get(p.index)}
+                       for p in points]}
+    tmp = path.with_name(f".{MANIFEST}.{socket.gethostname()}.{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(body, indent=1))
+    os.replace(tmp, path)
+
+
+def plan(case, out_dir, shard=None, retry_failed=False):
+    """(this shard's points to run, {index: status} of the points already done)."""
+    k, n = parse_shard(shard)
+    digest = case_hash(case_to_toml(case))
+    todo, done = [], {}
+    for p in shard_points(grid_points(case), k, n):
+        status = existing_status(Path(out_dir) / p.file_name(case.name), digest, p)
+        if status == "complete" or (status == "failed" and not retry_failed):
+            done[p.index] = status
+        else:
+            todo.append(p)
+    return todo, done
+
+
+def run_sweep(case, out_dir, shard=None, batch=0, retry_failed=False, progress=None,
+              plots=True, on_batch=None):
+    """Run the points of this shard not yet done, `batch` at a time (0: all in one batch).
+    Returns (CaseResults of the points run now, {index: status} of those skipped)."""
+    from .simulate import run_case
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    points = grid_points(case)
+    digest = case_hash(case_to_toml(case))
+    todo, done = plan(case, out_dir, shard, retry_failed)
+    write_manifest(out_dir, case, digest, points)
+    size = len(todo) if batch <= 0 else batch
+    results = []
+    for start in range(0, len(todo), max(size, 1)):
+        chunk = todo[start:start + size]
+        names = [Path(p.file_name(case.name)).stem for p in chunk]
+        batch_results = run_case(case, out_dir, progress=progress, plots=plots,
+                                 points=[(p.mu0, p.q) for p in chunk], names=names)
+        results.extend(batch_results)
+        write_manifest(out_dir, case, digest, points)
+        if on_batch is not None:
+            on_batch(batch_results)
+    return results, done

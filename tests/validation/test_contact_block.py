@@ -1,0 +1,116 @@
+"""The tool pressing blocks of particles, through the real CPU engine (contact after the corrector).
+
+1. A rigid block (all particles fixed) and a 10° rake face moving into it at v: with the penalty
+   and the tangential spring both α_c m/dt², the hand calculation gives the force exactly — along
+   the tool's motion while friction sticks (μ > tan 10°), f_N (cos γ + μ sin γ, sin γ − μ cos γ)
+   per particle once it slides (μ < tan 10°).
+2. A free elastic block thrown at the rake face bounces off: the impulse the tool gave equals the
+   block's change of momentum (a conservation law; the SPH forces are pairwise antisymmetric).
+"""
+import math
+
+import numpy as np
+import pytest
+
+from sphcut_cli.case.models import Numerics
+from sphcut_cli.engine.cpu import CpuEngine
+from sphcut_cli.physics.build import PhysicsOptions
+from sphcut_cli.physics.contact import tool_geometry
+from sphcut_cli.physics.layout import (
+    CP_LAW, CP_MU, FIXED_VELOCITY, FNX, FNY, FTX, FTY, IMPX, IMPY, LAW_COULOMB, M, N_CP, N_TOOL,
+    TOOL_ALPHA, TOOL_GEOMETRY, TOOL_SPEED, TOOL_X0, TOOL_Y0, VX, VY,
+)
+from sphcut_cli.scenes.common import (
+    Scene, material_row, mechanical_time_step, numerics_row, square_lattice,
+)
+
+E, NU, RHO, DX = 100e9, 0.3, 5000.0, 10e-6
+ALPHA_C = 0.1
+
+
+def block(nx, ny, rake_deg, mu, fixed, speed, vx0=0.0):
+    x, y = square_lattice(0.0, nx * DX, 0.0, ny * DX, DX)
+    n = len(x)
+    mat = np.array([material_row(RHO, E, NU)])
+    numerics = Numerics()
+    num = numerics_row(numerics, DX)
+    dt = mechanical_time_step(numerics, num[0], mat, abs(vx0) + speed)
+    geom = tool_geometry(rake_deg, 7.0, 0.0)
+    tool = np.zeros(N_TOOL)
+    tool[:TOOL_GEOMETRY] = geom
+    # tip 5 dx below the block; the face just clear of the bottom particle of column 0
+    tool[TOOL_Y0] = -5 * DX
+    tool[TOOL_X0] = 0.49 * DX + 5.5 * DX * math.tan(math.radians(rake_deg))
+    tool[TOOL_SPEED], tool[TOOL_ALPHA] = speed, ALPHA_C
+    cases = np.zeros((1, N_CP))
+    cases[0, CP_LAW], cases[0, CP_MU] = LAW_COULOMB, mu
+    flags = np.full(n, FIXED_VELOCITY if fixed else 0, dtype=np.int64)
+    options = PhysicsOptions(conduction=False, plasticity=False, contact=True)
+    scene = Scene("block", x, y, np.full(n, vx0), np.zeros(n), np.full(n, RHO),
+                  np.full(n, RHO * DX * DX), np.full(n, 300.0), np.zeros(n, dtype=np.int64), flags,
+                  np.zeros(n, dtype=np.int64), mat, num, (-40 * DX, -40 * DX, 40 * DX, 40 * DX),
+                  DX, dt, 0, options, tool=tool, cases=cases)
+    state = scene.state()
+    engine = CpuEngine(options)
+    engine.prepare(state)
+    return scene, state, engine
+
+
+def advance(engine, state, dt, n_steps):
+    for k in range(n_steps):
+        engine.step(state, dt, k * dt)
+
+
+def column_zero_gaps(scene, state, t):
+    """Hand gaps of the block's first column against the rake face at time t (sharp tool)."""
+    g = state.tool[:TOOL_GEOMETRY]
+    nrx, nry = g[0], g[1]
+    x = 0.5 * DX - (state.tool[TOOL_X0] + state.tool[TOOL_SPEED] * t)
+    y = (np.arange(8) + 0.5) * DX - state.tool[TOOL_Y0]
+    return x * nrx + y * nry          # the rake face passes through the tip (r = 0)
+
+
+@pytest.mark.parametrize("mu, sticks", [(0.5, True), (0.1, False)])
+def test_rigid_block_forces_match_the_hand_calculation(mu, sticks):
+    rake, speed, n_steps = 10.0, 60.0, 30
+    scene, state, engine = block(4, 8, rake, mu, fixed=True, speed=speed)
+    advance(engine, state, scene.dt, n_steps)
+    dt, m, g = scene.dt, RHO * DX * DX, math.radians(rake)
+    gaps = column_zero_gaps(scene, state, n_steps * dt)
+    assert (gaps < 0).sum() >= 2                             # the face leans back: 2 rows
+    fn = ALPHA_C * m * np.maximum(-gaps, 0.0) / dt ** 2      # normal force per particle
+    # the tangential spring grows by α_c m |v_t|/dt a step (v_t = v sin γ), capped at μ f_N:
+    # it slides in the first steps of contact, while f_N is still small
+    ft = np.zeros_like(fn)
+    for j in range(1, n_steps + 1):
+        fn_j = ALPHA_C * m * np.maximum(-column_zero_gaps(scene, state, j * dt), 0.0) / dt ** 2
+        ft = np.where(fn_j > 0, np.minimum(ft + ALPHA_C * m * speed * math.sin(g) / dt,
+                                           mu * fn_j), 0.0)
+    assert (ft[fn > 0] < mu * fn[fn > 0]).all() == sticks
+    # friction on the block opposes its slip up the face, t = (−sin γ, cos γ)
+    fx_hand = (fn * math.cos(g) + ft * math.sin(g)).sum()
+    fy_hand = (fn * math.sin(g) - ft * math.cos(g)).sum()
+    fx = (state.cont[FNX] + state.cont[FTX]).sum()
+    fy = (state.cont[FNY] + state.cont[FTY]).sum()
+    assert fx == pytest.approx(fx_hand, rel=1e-9)
+    assert fy == pytest.approx(fy_hand, rel=1e-9)
+    if sticks:   # a spring of the whole tool displacement: nearly along the motion
+        assert abs(fy) < 0.1 * fx
+
+
+def test_free_block_bouncing_off_the_rake_face_conserves_momentum():
+    # the block flies at −20 m/s into a face moving at +1 m/s, and rebounds
+    scene, state, engine = block(12, 8, 0.0, 0.2, fixed=False, speed=1.0, vx0=-20.0)
+    state.tool[TOOL_X0] = -0.6 * DX   # a vertical face just left of the block
+    mass = state.s[M].sum()
+    p0 = (state.s[M] * state.s[VX]).sum()
+    advance(engine, state, scene.dt, 4000)
+    p1x = (state.s[M] * state.s[VX]).sum()
+    p1y = (state.s[M] * state.s[VY]).sum()
+    # the last step's contact force is stored but not applied yet
+    pending_x = (state.cont[FNX] + state.cont[FTX]).sum() * scene.dt
+    pending_y = (state.cont[FNY] + state.cont[FTY]).sum() * scene.dt
+    assert state.cont[IMPX].sum() > 0.5 * mass * 20.0          # it did hit
+    assert p1x / mass > 1.0                                     # and bounced off the face
+    assert p1x - p0 == pytest.approx(state.cont[IMPX].sum() - pending_x, rel=1e-9)
+    assert p1y == pytest.approx(state.cont[IMPY].sum() - pending_y, abs=1e-9 * abs(p0))

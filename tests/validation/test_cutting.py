@@ -1,0 +1,115 @@
+"""Orthogonal cutting of Ti6Al4V (cases/ti6al4v-quick.toml): forces in the band that validation.md
+gives for these conditions, energy bookkeeping (conservation laws), and each thermal model."""
+import numpy as np
+import pytest
+
+from sphcut_cli.case.load import load_case
+from sphcut_cli.identify.steady import steady_forces, steady_window
+from sphcut_cli.physics.build import make_scalar_physics
+from sphcut_cli.physics.layout import MAT, T, TOOL_GEOMETRY, TOOL_X0, TOOL_Y0, X, Y
+from sphcut_cli.results.h5 import read_result
+from sphcut_cli.scenes import build_scene
+from sphcut_cli.simulate import run_case
+from tests.conftest import CASES
+
+QUICK = CASES / "ti6al4v-quick.toml"
+CHI = 0.9   # Table 2
+
+
+def cut(tmp_path, *overrides, plots=False):
+    case = load_case(QUICK, list(overrides))
+    (res,) = run_case(case, tmp_path, plots=plots)
+    attrs, history, snaps = read_result(res.path)
+    return case, res, history, snaps
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    return cut(tmp_path_factory.mktemp("quick"), plots=True)
+
+
+def test_quick_case_completes_with_forces_in_the_plausible_band(quick):
+    case, res, h, _ = quick
+    assert res.status == "complete", res.failure_reason
+    f = steady_forces(h)
+    # validation.md §4: Ti6Al4V at 0.1 mm depth of cut
+    assert 80.0 <= f["Fc"] <= 350.0
+    assert 0.3 <= f["Ft"] / f["Fc"] <= 1.0
+
+
+def test_quick_case_forces_settle(quick):
+    _, _, h, _ = quick
+    keep = np.nonzero(steady_window(h["time"]))[0]
+    first, second = np.array_split(keep, 2)
+    for name in ("Fc", "Ft"):
+        a, b = h[name][first].mean(), h[name][second].mean()
+        assert abs(a - b) < 0.15 * abs(b), (name, a, b)
+
+
+def test_quick_case_writes_plots_and_xdmf(quick):
+    _, res, _, snaps = quick
+    for suffix in ("-forces.png", "-fields.png"):
+        png = res.path.with_name(res.path.stem + suffix)
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    xdmf = res.path.with_suffix(".xdmf").read_text()
+    assert xdmf.count("<Time Value=") == len(snaps)
+    assert f"{res.path.name}:/fields/{len(snaps) - 1}/T" in xdmf
+
+
+def test_quick_case_heat_is_plastic_plus_friction_work_within_1_percent(quick):
+    # workpiece conduction on: only the fixed (Tr) boundary particles can take heat away
+    _, _, h, _ = quick
+    source = CHI * h["plastic_work"][-1] + h["friction_work"][-1]
+    assert h["heat"][-1] == pytest.approx(source, rel=0.01)
+
+
+@pytest.fixture(scope="module")
+def adiabatic(tmp_path_factory):
+    return cut(tmp_path_factory.mktemp("adiabatic"), "numerics.heat_conduction=false",
+               "cut.length_mm=0.25", "friction.heat_to_tool_fraction=0.5")
+
+
+def test_tool_work_is_plastic_friction_kinetic_and_elastic_energy_within_5_percent(adiabatic):
+    _, res, h, _ = adiabatic
+    assert res.status == "complete", res.failure_reason
+    stored = h["plastic_work"] + h["friction_work"] + h["kinetic_energy"] + h["internal_energy"]
+    late = h["time"] > 0.3 * h["time"][-1]
+    assert h["tool_work"][-1] > 0
+    np.testing.assert_allclose(stored[late], h["tool_work"][late], rtol=0.05)
+
+
+def test_adiabatic_heat_is_exactly_chi_plastic_plus_eta_friction_work(adiabatic):
+    # with conduction off every joule of heat comes from Eq. (7); η = 1, half sent to the tool
+    _, _, h, _ = adiabatic
+    source = CHI * h["plastic_work"] + h["friction_work"]
+    np.testing.assert_allclose(h["heat"] + h["heat_to_tool"], source, rtol=1e-6)
+    np.testing.assert_allclose(h["heat_to_tool"], 0.5 * h["friction_work"], rtol=1e-12)
+
+
+def test_thermal_tool_moves_rigidly_heats_up_and_conserves_heat(tmp_path):
+    case, res, h, snaps = cut(tmp_path, "tool.thermal=true", "cut.length_mm=0.15")
+    assert res.status == "complete", res.failure_reason
+    t_end, fields = snaps[-1]
+    t0, fields0 = snaps[0]
+    tool = fields["body"] == 1
+    assert tool.sum() > 100
+    speed = case.cut.speed_m_per_min / 60.0
+    ids = fields["id"][tool]
+    x0 = dict(zip(fields0["id"], fields0["x"]))
+    np.testing.assert_allclose(fields["x"][tool] - [x0[i] for i in ids], speed * t_end,
+                               rtol=1e-9)
+    assert fields["T"][tool].max() > 301.0        # heat crossed the interface
+    source = CHI * h["plastic_work"][-1] + h["friction_work"][-1]
+    assert h["heat"][-1] == pytest.approx(source, rel=0.01)
+
+
+def test_cut_scene_starts_the_tool_just_clear_of_the_workpiece():
+    scene = build_scene(load_case(QUICK))
+    state = scene.state()
+    gap = make_scalar_physics().tool_gap
+    tool = state.tool
+    work = state.iv[MAT] == 0
+    gaps = [gap(x - tool[TOOL_X0], y - tool[TOOL_Y0], tuple(tool[:TOOL_GEOMETRY]))[0]
+            for x, y in zip(state.s[X, work], state.s[Y, work])]
+    assert min(gaps) == pytest.approx(scene.dx, rel=1e-6)
+    assert (state.s[T] == 300.0).all()
