@@ -73,6 +73,11 @@ def run(case_file: Path = typer.Argument(..., help="Case file (.toml or .yaml)."
     if as_json:
         body = results[0].summary() if len(results) == 1 else [r.summary() for r in results]
         print(json.dumps(body))
+    _print_results(results)
+    raise typer.Exit(1 if failed else 0)
+
+
+def _print_results(results):
     for r in results:
         line = f"{r.name}: {r.status}, {r.n_particles} particles, {r.n_steps} steps, " \
                f"{r.wall_time_s:.1f} s, {r.particle_steps_per_s:.3g} particle-steps/s → {r.path}"
@@ -86,31 +91,76 @@ def run(case_file: Path = typer.Argument(..., help="Case file (.toml or .yaml)."
         if r.failure_reason:
             err.print(f"  failed: {r.failure_reason}", markup=False, highlight=False,
                       soft_wrap=True)
-    raise typer.Exit(1 if failed else 0)
 
 
 @app.command()
 def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [sweep] grid."),
-          out: Path = typer.Option(Path("results"), "--out", help="Directory for results."),
+          out: Path = typer.Option(None, "--out",
+                                   help="Directory for results (default results/<case name>)."),
           set_: Optional[List[str]] = typer.Option(None, "--set", help=SET_HELP),
-          shard: Optional[str] = typer.Option(None, "--shard", help="Run slice K of N: K/N."),
+          shard: Optional[str] = typer.Option(None, "--shard",
+                                              help="Run only shard K of N (K/N, 1-based): "
+                                                   "every N-th grid point from the K-th."),
+          batch: int = typer.Option(0, "--batch", min=0,
+                                    help="Grid points advanced together in one engine state "
+                                         "(0: all of this shard's)."),
+          retry_failed: bool = typer.Option(False, "--retry-failed",
+                                            help="Run again the points whose result failed."),
           as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout.")):
-    """Simulate every (μ0, q) point of the case's grid, one result file per point."""
+    """Simulate every (μ0, q) point of the case's grid, one result file per point.
+
+    Points already complete in the output directory are skipped, so a sweep that was stopped
+    resumes where it was; shards split the grid between jobs (e.g. a Slurm array).
+    """
     case = _load(case_file, set_)
     if case.scene != "orthogonal_cut":
         _fail(f"{case_file}: scene: a sweep needs scene = \"orthogonal_cut\", got "
               f"{case.scene!r}", 2)
-    _fail("sweep: the batched μ0–q sweep has not landed yet (issue #5); the case is valid, "
-          "run single points with `sphcut run`", 2)
+    from .errors import Unavailable
+    from .sweep import SweepError, plan, run_sweep
+    out = out or Path("results") / case.name
+    try:
+        todo, done = plan(case, out, shard, retry_failed)
+        err.print(f"sweep {case.name}: {len(todo) + len(done)} point(s) in this shard, "
+                  f"{len(done)} already done, {len(todo)} to run → {out}",
+                  markup=False, highlight=False, soft_wrap=True)
+        with _progress(as_json) as progress:
+            results, done = run_sweep(case, out, shard, batch, retry_failed, progress,
+                                      on_batch=_print_results)
+    except SweepError as e:
+        _fail(str(e), 2)
+    except Unavailable as e:
+        _fail(f"{case_file}: {e}", 2)
+    if as_json:
+        print(json.dumps({"out": str(out), "run": [r.summary() for r in results],
+                          "skipped": len(done),
+                          "failed": [r.name for r in results if r.status != "complete"]}))
+    raise typer.Exit(1 if any(r.status != "complete" for r in results) else 0)
 
 
 @app.command()
 def fit(result_dir: Path = typer.Argument(..., help="Directory written by `sphcut sweep`."),
         as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout.")):
-    """Fit the cubic-spline error surface of a sweep and report the optimal μ0 and q."""
+    """Fit the cubic-spline error surface of a sweep and report the optimal μ0 and q.
+
+    Writes DIR/fit.json and DIR/fit.png (the error surface with the grid and the optimum).
+    """
     if not result_dir.is_dir():
         _fail(f"{result_dir}: no such directory", 2)
-    _fail("fit: the spline identification has not landed yet (issue #5)", 2)
+    from .identify.fit import FitError, fit_directory
+    from .plots import fit_plot
+    try:
+        body = fit_directory(result_dir)
+    except FitError as e:
+        _fail(str(e), 2)
+    fit_plot(body, result_dir / "fit.png")
+    if as_json:
+        print(json.dumps(body))
+    err.print(f"{body['case_name']}: μ0 = {body['mu0']:.4g}, q = {body['q']:.4g}, "
+              f"δF̂ = {100 * body['err_F']:.2f} % (spline; δFc = {100 * body['err_Fc']:.1f} %, "
+              f"δFt = {100 * body['err_Ft']:.1f} %); best sample μ0 = {body['sample_mu0']:g}, "
+              f"q = {body['sample_q']:g}, δF̂ = {100 * body['sample_err_F']:.2f} % "
+              f"→ {result_dir / 'fit.json'}", markup=False, highlight=False, soft_wrap=True)
 
 
 @app.command()
@@ -121,14 +171,14 @@ def bench(out: Path = typer.Option(Path("bench"), "--out", help="Directory for b
 
 
 class _progress:
-    """Rich progress bar on stderr (silent when stderr is not a terminal)."""
+    """Rich progress bar on a terminal; on a log (batch jobs) one line per 10 % with the ETA."""
 
     def __init__(self, quiet):
-        self.quiet = quiet or not err.is_terminal
+        self.bar_wanted = err.is_terminal and not quiet
 
     def __enter__(self):
-        if self.quiet:
-            return None
+        if not self.bar_wanted:
+            return _LogProgress()
         from rich.progress import BarColumn, Progress, TimeRemainingColumn
         self.bar = Progress("[progress.description]{task.description}", BarColumn(),
                             "{task.percentage:>3.0f}%", TimeRemainingColumn(), console=err)
@@ -136,15 +186,35 @@ class _progress:
         self.task = None
 
         def update(step, total):
-            if self.task is None:
+            if self.task is None or step < self.last:
                 self.task = self.bar.add_task("steps", total=total)
+            self.last = step
             self.bar.update(self.task, completed=step)
+        self.last = 0
         return update
 
     def __exit__(self, *exc):
-        if not self.quiet:
+        if self.bar_wanted:
             self.bar.__exit__(*exc)
         return False
+
+
+class _LogProgress:
+    def __init__(self):
+        self.next, self.t0 = 0.1, None
+
+    def __call__(self, step, total):
+        import time
+        now = time.monotonic()
+        if self.t0 is None or step < self.last:       # a new run (next batch)
+            self.t0, self.next = now, 0.1
+        self.last = step
+        if step >= self.next * total:
+            left = (now - self.t0) * (total - step) / max(step, 1)
+            err.print(f"  step {step}/{total} ({100 * step / total:.0f} %), "
+                      f"about {left / 60:.1f} min left", markup=False, highlight=False)
+            while self.next * total <= step:
+                self.next += 0.1
 
 
 if __name__ == "__main__":

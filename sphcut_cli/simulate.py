@@ -10,7 +10,7 @@ from .engine import stepper
 from .engine.health import paired_particles
 from .errors import Unavailable
 from .identify.steady import steady_forces
-from .physics.layout import EPS, M, MAT, MAT_CP, PID, RHO, T, VX, VY, WPL, X, Y
+from .physics.layout import EPS, M, MAT, MAT_CP, PID, QHELD, RHO, T, VX, VY, WPL, X, Y
 from .results.h5 import case_hash, write_result
 from .results.xdmf import write_xdmf
 from .scenes import build_scene
@@ -100,6 +100,7 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None):
                               ("paired_particles", paired_particles(st, sel, scene.dx,
                                                                     scene.limits)),
                               ("plastic_work", float(st.s[WPL, sel].sum())),
+                              ("heat_to_boundary", float(st.s[QHELD, sel].sum())),
                               ("heat", heat - heat0[c])):
                 r.setdefault(name, []).append(val)
             for name, (_, fn) in scene.histories.items():
@@ -114,7 +115,8 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None):
     stats = stepper.run(engine, state, scene.dt, scene.n_steps, n_rows, observe, scene.dx,
                         limits=scene.limits, progress=progress, on_failure=on_failure)
     units = {"time": "s", "kinetic_energy": "J/m", "internal_energy": "J/m",
-             "plastic_work": "J/m", "heat": "J/m", "paired_particles": "1"}
+             "plastic_work": "J/m", "heat": "J/m", "paired_particles": "1",
+             "heat_to_boundary": "J/m"}
     units.update({k: u for k, (u, _) in scene.histories.items()})
     toml_text = case_to_toml(case)
     results = []

@@ -22,7 +22,7 @@ def artificial_stress(sxx, sxy, syy, rho, eps):
 
 def rates(p, num):
     """p: dict of particle arrays (x, y, vx, vy, rho, m, T, sxx, sxy, syy, szz, K, G, rho0, k,
-    cp, mech, case, fixed_v, fixed_T); num: dict (h, alpha, beta, eps, n, wdx, xsph).
+    cp, mech, case, fixed_v); num: dict (h, alpha, beta, eps, n, wdx, xsph).
     Returns dict of rates."""
     h = num["h"]
     pres = p["K"] * (p["rho"] / p["rho0"] - 1)
@@ -69,7 +69,7 @@ def rates(p, num):
         dsxy=np.where(p["mech"], G * (lxy + lyx) + wsp * (p["syy"] - p["sxx"]), 0),
         dsyy=np.where(p["mech"], 2 * G * (lyy - tr3) - 2 * wsp * p["sxy"], 0),
         dszz=np.where(p["mech"], -2 * G * tr3, 0),
-        dT=np.where(p["fixed_T"], 0, heat / (p["rho"] * p["cp"])),
+        dT=heat / (p["rho"] * p["cp"]),   # a held particle books it as QHELD, not in T
     )
     for k in ("dx", "dy", "dvx", "dvy"):
         out[k] = np.where(p["fixed_v"], 0, out[k])

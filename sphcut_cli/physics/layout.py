@@ -4,8 +4,10 @@ One place names every column so that the physics, both engines and the result wr
 """
 
 # state: s[field, i] — integrated quantities and particle constants
-X, Y, VX, VY, RHO, SXX, SXY, SYY, SZZ, T, EPS, EPSDOT, M, WPL = range(14)
-N_STATE = 14
+# WPL: plastic work done on the particle; QHELD: heat taken by a held (fixed-temperature)
+# particle, kept so that the heat books balance [J/m]
+X, Y, VX, VY, RHO, SXX, SXY, SYY, SZZ, T, EPS, EPSDOT, M, WPL, QHELD = range(15)
+N_STATE = 15
 N_INTEGRATED = 10  # X..T are advanced by the predictor-corrector; saved in s0 each step
 
 # rates: d[field, i], time derivatives of the integrated columns X..T (same order)

@@ -9,7 +9,7 @@ import math
 from numba import njit
 
 from .layout import (
-    CELL, DRHO, DSXX, DSXY, DSYY, DSZZ, DT, DVX, DVY, DX, DY, FIXED_TEMPERATURE,
+    CELL, DRHO, DSXX, DSXY, DSYY, DSZZ, DT, DVX, DVY, DX, DY,
     FIXED_VELOCITY, FLAGS, FNX, FNY, FTX, FTY, M, MAT, MAT_COND, MAT_CP, MAT_G, MAT_MECHANICAL,
     MINDIST, NUM_ALPHA, NUM_AS_N, NUM_BETA, NUM_H, NUM_W_DX, NUM_XSPH, P, RHO,
     RXX, RXY, RYY, C, SXX, SXY, SYY, SZZ, T, VX, VY, X, Y,
@@ -137,9 +137,6 @@ def make_rates_i(ph, options):
         d[DSXY, i] = dsxy
         d[DSYY, i] = dsyy
         d[DSZZ, i] = dszz
-        if flags & FIXED_TEMPERATURE:
-            d[DT, i] = zero
-        else:
-            d[DT, i] = heat / (rhoi * cp_i)
+        d[DT, i] = heat / (rhoi * cp_i)   # a held particle's share goes to QHELD (correct_i)
 
     return rates_i

@@ -10,7 +10,7 @@ from numba import njit
 
 from .layout import (
     CASE, CP_LAW, CP_MU, CP_MU0, CP_Q, FIXED_TEMPERATURE, FLAGS, FNX, FNY, FTX, FTY, IMPX, IMPY,
-    LAW_COULOMB, M, MAT, MAT_CP, MAT_MECHANICAL, MAT_TM, MAT_TR, QTOOL, T, TOOL_ALPHA, TOOL_ETA,
+    LAW_COULOMB, M, MAT, MAT_CP, MAT_MECHANICAL, MAT_TM, MAT_TR, QHELD, QTOOL, T, TOOL_ALPHA, TOOL_ETA,
     TOOL_SHARE, TOOL_SPEED, TOOL_X0, TOOL_Y0, VX, VY, WFR, X, Y,
 )
 
@@ -63,7 +63,9 @@ def make_contact_i(ph):
         heat = tool[TOOL_ETA] * work
         to_tool = tool[TOOL_SHARE] * heat
         cont[QTOOL, i] += to_tool
-        if not (iv[FLAGS, i] & FIXED_TEMPERATURE):
+        if iv[FLAGS, i] & FIXED_TEMPERATURE:
+            s[QHELD, i] += heat - to_tool
+        else:
             s[T, i] += (heat - to_tool) / (mass * mat[m_i, MAT_CP])
 
     return contact_i

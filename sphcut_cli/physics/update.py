@@ -8,7 +8,7 @@ from .layout import (
     C, EPS, EPSDOT, FIXED_TEMPERATURE, FLAGS, M, MAT, MAT_A, MAT_B, MAT_C, MAT_CHI, MAT_CP,
     MAT_EPS0, MAT_G, MAT_K, MAT_MJC, MAT_NJC, MAT_PLASTIC, MAT_RHO0, MAT_TM, MAT_TR,
     N_INTEGRATED, NUM_AS_EPS, NUM_MAXIT, NUM_RTOL, P, RETURN_MAPPING_FAILED, RHO, RXX, RXY, RYY,
-    STATUS, SXX, SXY, SYY, SZZ, T, WPL,
+    QHELD, STATUS, SXX, SXY, SYY, SZZ, T, WPL,
 )
 
 
@@ -29,6 +29,8 @@ def make_update_i(ph, options):
         for f in range(N_INTEGRATED):
             s0[f, i] = s[f, i]
             s[f, i] += half * dt * d[f, i]
+        if iv[FLAGS, i] & FIXED_TEMPERATURE:
+            s[T, i] = s0[T, i]
         m = iv[MAT, i]
         rho = s[RHO, i]
         p = pressure(rho, mat[m, MAT_RHO0], mat[m, MAT_K])
@@ -48,11 +50,16 @@ def make_update_i(ph, options):
         """method.md §3: corrector yⁿ⁺¹ = yⁿ + dt ẏ½, then Eq. (8) radial return and Eq. (7) plastic heat.
 
         s: state (out), s0: saved yⁿ, d: rates at y½ [SI]; dt [s]. A return that does not converge
-        sets RETURN_MAPPING_FAILED in iv[STATUS, i] (reported by the health check).
+        sets RETURN_MAPPING_FAILED in iv[STATUS, i] (reported by the health check). A held
+        (fixed-temperature) particle keeps its T and books the heat it took in s[QHELD].
         """
         for f in range(N_INTEGRATED):
             s[f, i] = s0[f, i] + dt * d[f, i]
         m = iv[MAT, i]
+        held = iv[FLAGS, i] & FIXED_TEMPERATURE
+        if held:
+            s[QHELD, i] += s[M, i] * mat[m, MAT_CP] * (s[T, i] - s0[T, i])
+            s[T, i] = s0[T, i]
         if not (PLASTIC and MECH) or mat[m, MAT_PLASTIC] < half:
             return
         jc = (mat[m, MAT_A], mat[m, MAT_B], mat[m, MAT_C], mat[m, MAT_MJC], mat[m, MAT_NJC],
@@ -70,7 +77,10 @@ def make_update_i(ph, options):
         s[EPSDOT, i] = de / dt
         rho = s[RHO, i]
         s[WPL, i] += sy * de * s[M, i] / rho
-        if not (iv[FLAGS, i] & FIXED_TEMPERATURE):
-            s[T, i] += plastic_heating(mat[m, MAT_CHI], sy, de, rho, mat[m, MAT_CP])
+        dT = plastic_heating(mat[m, MAT_CHI], sy, de, rho, mat[m, MAT_CP])
+        if held:
+            s[QHELD, i] += s[M, i] * mat[m, MAT_CP] * dT
+        else:
+            s[T, i] += dT
 
     return predict_i, correct_i

@@ -113,17 +113,16 @@ def test_resolved_case_prints_as_toml_and_reloads(tmp_path):
     assert load_case(path) == load_case(DEFAULT, ["friction.mu0=0.5"])
 
 
-def test_commands_not_landed_say_so_and_exit_non_zero(tmp_path):
-    r = runner.invoke(app, ["sweep", str(DEFAULT)])
-    assert r.exit_code == 2 and "issue #5" in r.stderr
+def test_bench_not_landed_says_so_and_exits_2():
     r = runner.invoke(app, ["bench"])
     assert r.exit_code == 2 and "issue #8" in r.stderr
 
 
-def test_cutting_scene_not_landed_is_one_line_exit_2():
-    r = runner.invoke(app, ["run", str(DEFAULT)])
+def test_sweep_of_a_validation_scene_is_one_line_exit_2():
+    plate = CASES / "validation" / "plate.toml"
+    r = runner.invoke(app, ["sweep", str(plate)])
     assert r.exit_code == 2 and len(r.stderr.strip().splitlines()) == 1
-    assert f"{DEFAULT}: scene:" in r.stderr and "issue #4" in r.stderr
+    assert f"{plate}: scene:" in r.stderr
 
 
 def test_mass_scaling_is_refused_until_it_is_implemented():

@@ -56,7 +56,7 @@ def to_naive(st):
     return dict(x=s[0], y=s[1], vx=s[2], vy=s[3], rho=s[4], sxx=s[5], sxy=s[6], syy=s[7],
                 szz=s[8], T=s[9], m=s[12], K=m[:, 1], G=m[:, 2], k=m[:, 3], cp=m[:, 4],
                 rho0=m[:, 0], mech=m[:, 15] > 0.5, case=iv[0],
-                fixed_v=(iv[2] & FIXED_VELOCITY) > 0, fixed_T=(iv[2] & FIXED_TEMPERATURE) > 0)
+                fixed_v=(iv[2] & FIXED_VELOCITY) > 0)
 
 
 @pytest.mark.parametrize("seed", [1, 2])

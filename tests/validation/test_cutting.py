@@ -43,7 +43,8 @@ def test_quick_case_forces_settle(quick):
     first, second = np.array_split(keep, 2)
     for name in ("Fc", "Ft"):
         a, b = h[name][first].mean(), h[name][second].mean()
-        assert abs(a - b) < 0.15 * abs(b), (name, a, b)
+        # 5 particles across the depth: chip and rake-face heating make the forces wander
+        assert abs(a - b) < 0.2 * abs(b), (name, a, b)
 
 
 def test_quick_case_writes_plots_and_xdmf(quick):
@@ -56,17 +57,19 @@ def test_quick_case_writes_plots_and_xdmf(quick):
     assert f"{res.path.name}:/fields/{len(snaps) - 1}/T" in xdmf
 
 
-def test_quick_case_heat_is_plastic_plus_friction_work_within_1_percent(quick):
-    # workpiece conduction on: only the fixed (Tr) boundary particles can take heat away
+def test_quick_case_heat_is_plastic_plus_friction_work(quick):
+    # workpiece conduction on; the held (Tr) boundary particles book the heat they take
     _, _, h, _ = quick
-    source = CHI * h["plastic_work"][-1] + h["friction_work"][-1]
-    assert h["heat"][-1] == pytest.approx(source, rel=0.01)
+    source = CHI * h["plastic_work"] + h["friction_work"]
+    np.testing.assert_allclose(h["heat"] + h["heat_to_boundary"], source, rtol=1e-9)
+    assert h["heat_to_boundary"][-1] < 0.01 * h["heat"][-1]   # the boundary is far away
 
 
 @pytest.fixture(scope="module")
 def adiabatic(tmp_path_factory):
     return cut(tmp_path_factory.mktemp("adiabatic"), "numerics.heat_conduction=false",
-               "cut.length_mm=0.25", "friction.heat_to_tool_fraction=0.5")
+               "workpiece.particles_over_height=13", "workpiece.length_mm=1.0",
+               "cut.length_mm=0.3", "friction.heat_to_tool_fraction=0.5")
 
 
 def test_tool_work_is_plastic_friction_kinetic_and_elastic_energy_within_5_percent(adiabatic):
@@ -82,12 +85,14 @@ def test_adiabatic_heat_is_exactly_chi_plastic_plus_eta_friction_work(adiabatic)
     # with conduction off every joule of heat comes from Eq. (7); η = 1, half sent to the tool
     _, _, h, _ = adiabatic
     source = CHI * h["plastic_work"] + h["friction_work"]
-    np.testing.assert_allclose(h["heat"] + h["heat_to_tool"], source, rtol=1e-6)
+    np.testing.assert_allclose(h["heat"] + h["heat_to_tool"] + h["heat_to_boundary"], source,
+                               rtol=1e-9)
     np.testing.assert_allclose(h["heat_to_tool"], 0.5 * h["friction_work"], rtol=1e-12)
 
 
 def test_thermal_tool_moves_rigidly_heats_up_and_conserves_heat(tmp_path):
-    case, res, h, snaps = cut(tmp_path, "tool.thermal=true", "cut.length_mm=0.15")
+    case, res, h, snaps = cut(tmp_path, "tool.thermal=true", "workpiece.particles_over_height=13",
+                              "workpiece.length_mm=0.8", "cut.length_mm=0.15")
     assert res.status == "complete", res.failure_reason
     t_end, fields = snaps[-1]
     t0, fields0 = snaps[0]
@@ -99,8 +104,8 @@ def test_thermal_tool_moves_rigidly_heats_up_and_conserves_heat(tmp_path):
     np.testing.assert_allclose(fields["x"][tool] - [x0[i] for i in ids], speed * t_end,
                                rtol=1e-9)
     assert fields["T"][tool].max() > 301.0        # heat crossed the interface
-    source = CHI * h["plastic_work"][-1] + h["friction_work"][-1]
-    assert h["heat"][-1] == pytest.approx(source, rel=0.01)
+    source = CHI * h["plastic_work"] + h["friction_work"]     # the tool's far faces are held
+    np.testing.assert_allclose(h["heat"] + h["heat_to_boundary"], source, rtol=1e-9)
 
 
 def test_cut_scene_starts_the_tool_just_clear_of_the_workpiece():

@@ -1,0 +1,93 @@
+"""The identification: Eq. (17) errors, the spline surface's optimum on a surface whose minimum is
+known by construction, and `fit` on a sweep directory of result files."""
+import json
+
+import numpy as np
+import pytest
+
+from sphcut_cli.identify.fit import FitError, fit_directory
+from sphcut_cli.identify.steady import steady_forces
+from sphcut_cli.identify.surface import fit_surface, relative_errors
+from sphcut_cli.results.h5 import write_result
+
+MU0 = [0.1, 0.43, 0.77, 1.1, 1.43]      # the paper's grid (method.md §4)
+Q = [0.5, 2.0, 3.5, 5.0, 6.5]
+FC_EXP, FT_EXP = 157.5, 104.2
+MU_STAR, Q_STAR = 0.81, 5.03            # the paper's optimum, between grid samples
+
+
+def synthetic_forces(mu0, q):
+    """Forces whose δF̂ is the quadratic P = 0.1407 + (μ0 − μ*)² + 0.02 (q − q*)², smallest at
+    (μ*, q*): δFt = 1.5 % everywhere and δFc = √(P² − δFt²) (14 % at the optimum). A bicubic
+    spline reproduces a quadratic exactly, so the optimum is known to the optimiser's tolerance."""
+    M, QQ = np.meshgrid(mu0, q, indexing="ij")
+    P = 0.1407 + (M - MU_STAR) ** 2 + 0.02 * (QQ - Q_STAR) ** 2
+    Fc = FC_EXP * (1 + np.sqrt(P ** 2 - 0.015 ** 2))
+    Ft = FT_EXP * (1 + 0.015) * np.ones_like(M)
+    return Fc, Ft
+
+
+def test_eq17_errors_hand_values():
+    dfc, dft, df = relative_errors(180.0, 100.0, FC_EXP, FT_EXP)
+    assert dfc == pytest.approx(22.5 / 157.5)
+    assert dft == pytest.approx(4.2 / 104.2)
+    assert df == pytest.approx(np.hypot(22.5 / 157.5, 4.2 / 104.2))
+
+
+def test_spline_surface_finds_the_optimum_between_the_samples():
+    Fc, Ft = synthetic_forces(MU0, Q)
+    opt, _ = fit_surface(MU0, Q, Fc, Ft, FC_EXP, FT_EXP)
+    assert opt.mu0 == pytest.approx(MU_STAR, abs=1e-4)
+    assert opt.q == pytest.approx(Q_STAR, abs=1e-3)
+    assert opt.err_F == pytest.approx(0.1407, abs=1e-6)
+    assert opt.err_Fc == pytest.approx(0.14, abs=2e-3)
+    assert opt.err_Ft == pytest.approx(0.015, abs=1e-9)
+    # the best sample is a grid point, away from the optimum: why the spline is needed
+    assert (opt.sample_mu0, opt.sample_q) == (0.77, 5.0)
+    assert opt.err_F < opt.sample_err_F
+
+
+def test_steady_forces_are_time_weighted_over_the_window():
+    t = np.array([1.0, 2.0, 4.0, 10.0])           # interval ends; intervals 1, 1, 2, 6
+    h = {"time": t, "Fc": np.array([0.0, 0.0, 10.0, 20.0]), "Ft": np.array([0.0, 5.0, 5.0, 5.0])}
+    f = steady_forces(h)                           # window: t > 3 → the last two rows
+    assert f["Fc"] == pytest.approx((2 * 10 + 6 * 20) / 8)
+    assert f["Ft"] == pytest.approx(5.0) and f["Ft_std"] == pytest.approx(0.0)
+
+
+def write_sweep(tmp_path, Fc, Ft, skip=()):
+    points = []
+    for i, m in enumerate(MU0):
+        for j, q in enumerate(Q):
+            k = i * len(Q) + j
+            name = f"c_{k:03d}.h5"
+            points.append({"index": k, "mu0": m, "q": q, "file": name})
+            if k in skip:
+                continue
+            t = np.linspace(1e-6, 1e-4, 50)
+            write_result(tmp_path / name, dict(status="complete", case_hash="abc", mu0=m, q=q),
+                         {"time": t, "Fc": np.full(50, Fc[i, j]), "Ft": np.full(50, Ft[i, j])},
+                         {"time": "s", "Fc": "N/mm", "Ft": "N/mm"}, [])
+    (tmp_path / "manifest.json").write_text(json.dumps(
+        {"case_name": "c", "case_hash": "abc", "mu0": MU0, "q": Q, "points": points,
+         "experiment": {"Fc_N_per_mm": FC_EXP, "Ft_N_per_mm": FT_EXP}}))
+
+
+def test_fit_directory_reads_the_sweep_and_writes_fit_json(tmp_path):
+    Fc, Ft = synthetic_forces(MU0, Q)
+    write_sweep(tmp_path, Fc, Ft)
+    body = fit_directory(tmp_path)
+    assert body["mu0"] == pytest.approx(MU_STAR, abs=1e-4)
+    assert body["q"] == pytest.approx(Q_STAR, abs=1e-3)
+    on_disk = json.loads((tmp_path / "fit.json").read_text())
+    assert on_disk["mu0"] == body["mu0"] and len(on_disk["points"]) == 25
+    for key in ("mu0", "q", "err_Fc", "err_Ft", "err_F"):
+        assert key in on_disk
+
+
+def test_fit_refuses_an_incomplete_sweep_in_one_line(tmp_path):
+    Fc, Ft = synthetic_forces(MU0, Q)
+    write_sweep(tmp_path, Fc, Ft, skip={7})
+    with pytest.raises(FitError) as e:
+        fit_directory(tmp_path)
+    assert "1 of 25 grid points" in str(e.value) and "\n" not in str(e.value)
