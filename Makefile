@@ -16,9 +16,14 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install --quiet -e '.[test]'
 	touch $(STAMP)
 
+# The main job on the quick case: a 3 × 3 corner-and-centre subset of the paper's μ0–q grid,
+# 0.3 mm of cut, then the spline fit. A few minutes on 2 cores; re-running resumes.
+DEMO_SET = --set 'sweep.mu0=[0.1, 0.77, 1.43]' --set 'sweep.q=[0.5, 3.5, 6.5]' \
+           --set cut.length_mm=0.3
+
 demo: $(STAMP)
-	$(BIN)/sphcut run cases/validation/plate.toml --out results/demo
-	@echo "Result file: results/demo/plate.h5 (HDF5: /history/tip_y, /fields/...)"
+	$(BIN)/sphcut sweep cases/ti6al4v-quick.toml --out results/demo $(DEMO_SET)
+	$(BIN)/sphcut fit results/demo
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -131,6 +131,12 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
         _fail(str(e), 2)
     except Unavailable as e:
         _fail(f"{case_file}: {e}", 2)
+    failed = [r for r in results if r.status != "complete"]
+    _say(f"sweep {case.name}: {len(results) - len(failed)} complete, {len(failed)} failed, "
+         f"{len(done)} skipped (done before)")
+    for r in failed:
+        _say(f"  failed {r.name} (μ0 = {r.params['mu0']:g}, q = {r.params['q']:g}): "
+             f"{r.failure_reason}")
     if as_json:
         print(json.dumps({"out": str(out), "run": [r.summary() for r in results],
                           "skipped": len(done),
@@ -140,27 +146,52 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
 
 @app.command()
 def fit(result_dir: Path = typer.Argument(..., help="Directory written by `sphcut sweep`."),
+        verify: bool = typer.Option(False, "--verify",
+                                    help="Re-simulate at the optimum and report its errors."),
         as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout.")):
     """Fit the cubic-spline error surface of a sweep and report the optimal μ0 and q.
 
-    Writes DIR/fit.json and DIR/fit.png (the error surface with the grid and the optimum).
+    Writes DIR/fit.json, DIR/fit-surface.png (the error surface with the samples and the optimum)
+    and DIR/fit-forces.png (force histories, measured against simulated).
     """
     if not result_dir.is_dir():
         _fail(f"{result_dir}: no such directory", 2)
-    from .identify.fit import FitError, fit_directory
-    from .plots import fit_plot
+    from .identify.fit import FitError, fit_directory, verify_optimum
+    from .plots import fit_forces_plot, fit_plot
     try:
         body = fit_directory(result_dir)
     except FitError as e:
         _fail(str(e), 2)
-    fit_plot(body, result_dir / "fit.png")
+    for w in body["warnings"]:
+        _say(f"warning: {w}")
+    for x in body["excluded"]:
+        _say(f"excluded (μ0 = {x['mu0']:g}, q = {x['q']:g}): {x['status']}"
+             f"{': ' + x['reason'] if x['reason'] else ''}")
+    _say(f"{body['case_name']}: μ0 = {body['mu0']:.4g}, q = {body['q']:.4g}, "
+         f"δF̂ = {100 * body['err_F']:.2f} % on the surface (δFc = {100 * body['err_Fc']:.1f} %, "
+         f"δFt = {100 * body['err_Ft']:.1f} %); query grid: μ0 = {body['query_mu0']:.4g}, "
+         f"q = {body['query_q']:.4g}; best sample: μ0 = {body['sample_mu0']:g}, "
+         f"q = {body['sample_q']:g}, δF̂ = {100 * body['sample_err_F']:.2f} %")
+    if verify:
+        with _progress(as_json) as progress:
+            v = verify_optimum(result_dir, body, progress)
+        if v["status"] == "complete":
+            _say(f"verified at the optimum: Fc = {v['Fc']:.1f}, Ft = {v['Ft']:.1f} N/mm, "
+                 f"δFc = {100 * v['err_Fc']:.1f} %, δFt = {100 * v['err_Ft']:.1f} % "
+                 f"→ {v['file']}")
+        else:
+            _say(f"verification run {v['status']}: {v['failure_reason']}")
+    plots = [fit_plot(body, result_dir / "fit-surface.png"),
+             fit_forces_plot(result_dir, body, result_dir / "fit-forces.png")]
+    _say(f"→ {result_dir / 'fit.json'}, " + ", ".join(str(p) for p in plots))
     if as_json:
         print(json.dumps(body))
-    err.print(f"{body['case_name']}: μ0 = {body['mu0']:.4g}, q = {body['q']:.4g}, "
-              f"δF̂ = {100 * body['err_F']:.2f} % (spline; δFc = {100 * body['err_Fc']:.1f} %, "
-              f"δFt = {100 * body['err_Ft']:.1f} %); best sample μ0 = {body['sample_mu0']:g}, "
-              f"q = {body['sample_q']:g}, δF̂ = {100 * body['sample_err_F']:.2f} % "
-              f"→ {result_dir / 'fit.json'}", markup=False, highlight=False, soft_wrap=True)
+    if verify and body["verify"]["status"] != "complete":
+        raise typer.Exit(1)
+
+
+def _say(text):
+    err.print(text, markup=False, highlight=False, soft_wrap=True)
 
 
 @app.command()

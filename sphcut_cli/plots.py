@@ -116,3 +116,45 @@ def fit_plot(body, out):
     fig.savefig(out)
     plt.close(fig)
     return out
+
+
+def fit_forces_plot(result_dir, body, out):
+    """Fig. 5 of the paper: every grid point's force history (thin), the best sample's (thick)
+    and, when verified, the optimum's; beside them bars of measured against simulated forces."""
+    plt = _pyplot()
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4), dpi=120,
+                                 gridspec_kw=dict(width_ratios=[2.2, 1]))
+    exp = body["experiment"]
+    best = min(body["points"], key=lambda p: p["err_F"])
+    verified = body.get("verify", {}).get("status") == "complete"
+    runs = [(Path(result_dir) / p["file"], p is best) for p in body["points"]]
+    if verified:
+        runs.append((Path(body["verify"]["file"]), True))
+    for path, thick in runs:
+        _, hist, _ = read_result(path)
+        for name, colour in (("Fc", "C0"), ("Ft", "C1")):
+            ax.plot(hist["time"] * 1e6, hist[name], colour, lw=1.6 if thick else 0.4,
+                    alpha=1.0 if thick else 0.35)
+    for name, colour in (("Fc", "C0"), ("Ft", "C1")):
+        ax.axhline(exp[f"{name}_N_per_mm"], color=colour, ls="--", lw=1, label=f"{name} measured")
+    ax.set_xlabel("time (µs)")
+    ax.set_ylabel("force per width (N/mm)")
+    ax.set_title("force histories of the grid (thick: best sample)", fontsize=9)
+    ax.legend(fontsize=8)
+    labels = ["measured", f"best sample\nμ0={best['mu0']:g}, q={best['q']:g}"]
+    fc = [exp["Fc_N_per_mm"], best["Fc"]]
+    ft = [exp["Ft_N_per_mm"], best["Ft"]]
+    if verified:
+        labels.append(f"optimum\nμ0={body['mu0']:.3g}, q={body['q']:.3g}")
+        fc.append(body["verify"]["Fc"])
+        ft.append(body["verify"]["Ft"])
+    x = range(len(labels))
+    bx.bar([k - 0.2 for k in x], fc, 0.4, color="C0", label="Fc")
+    bx.bar([k + 0.2 for k in x], ft, 0.4, color="C1", label="Ft")
+    bx.set_xticks(list(x), labels, fontsize=7)
+    bx.set_ylabel("N/mm")
+    bx.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+    return out

@@ -142,7 +142,8 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None):
                           {"Fc": exp.Fc_N_per_mm, "Ft": exp.Ft_N_per_mm})
         forces = None
         if case.scene == "orthogonal_cut" and rows[c]["time"]:
-            forces = steady_forces(rows[c])
+            named = case.experiment.steady_start_us if case.experiment else None
+            forces = steady_forces(rows[c], None if named is None else named * 1e-6)
         results.append(CaseResult(name, path, run_c.status, reason, int(counts[c]),
                                   stats.n_steps, scene.dt, stats.wall_time_s, pps, params,
                                   forces))

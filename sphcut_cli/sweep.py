@@ -41,10 +41,22 @@ def grid_points(case):
             for i, m in enumerate(mu0s) for j, q in enumerate(qs)]
 
 
-def parse_shard(text):
-    """'K/N' (1 ≤ K ≤ N) → (K, N); None → (1, 1)."""
+def parse_shard(text, environ=None):
+    """'K/N' (1 ≤ K ≤ N) → (K, N). None: from a Slurm job array when run in one (task K − 1 of
+    SLURM_ARRAY_TASK_COUNT, counted from SLURM_ARRAY_TASK_MIN), else (1, 1)."""
+    env = os.environ if environ is None else environ
     if text is None:
-        return 1, 1
+        if "SLURM_ARRAY_TASK_ID" not in env or "SLURM_ARRAY_TASK_COUNT" not in env:
+            return 1, 1
+        try:
+            task, count = int(env["SLURM_ARRAY_TASK_ID"]), int(env["SLURM_ARRAY_TASK_COUNT"])
+            first = int(env.get("SLURM_ARRAY_TASK_MIN", 0))
+        except ValueError:
+            raise SweepError("SLURM_ARRAY_TASK_ID/COUNT/MIN: not integers") from None
+        if env.get("SLURM_ARRAY_TASK_STEP", "1") != "1" or not 0 <= task - first < count:
+            raise SweepError(f"SLURM_ARRAY_TASK_ID={task}: expected a contiguous array of "
+                             f"{count} tasks from {first}; pass --shard K/N instead")
+        return task - first + 1, count
     m = re.fullmatch(r"\s*(\d+)\s*/\s*(\d+)\s*", text)
     if not m or not (1 <= int(m.group(1)) <= int(m.group(2))):
         raise SweepError(f"--shard: expected K/N with 1 ≤ K ≤ N (e.g. 2/5), got {text!r}")
@@ -79,7 +91,8 @@ def write_manifest(out_dir, case, digest, points):
     body = {"case_name": case.name, "case_hash": digest, "case_toml": case_to_toml(case),
             "experiment": None if case.experiment is None else
             {"Fc_N_per_mm": case.experiment.Fc_N_per_mm,
-             "Ft_N_per_mm": case.experiment.Ft_N_per_mm},
+             "Ft_N_per_mm": case.experiment.Ft_N_per_mm,
+             "steady_start_us": case.experiment.steady_start_us},
             "mu0": case.sweep.axis("mu0"), "q": case.sweep.axis("q"),
             "points": [{"index": p.index, "mu0": p.mu0, "q": p.q,
                         "file": p.file_name(case.name), "status": statuses.get(p.index)}

@@ -127,6 +127,9 @@ class Sweep(Section):
 class Experiment(Section):
     Fc_N_per_mm: Positive
     Ft_N_per_mm: Positive
+    # start of the steady window for the simulated forces; unset: detected (the later of 30 % of
+    # the simulated time and the time the cutting force reaches 80 % of its late mean)
+    steady_start_us: Optional[NonNegative] = None
 
 
 class ArtificialViscosity(Section):

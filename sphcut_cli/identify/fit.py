@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ..results.h5 import read_result
-from .steady import SETTLE_FRACTION, steady_forces
+from .steady import steady_forces
 from .surface import QUERY_POINTS, fit_surface, relative_errors
 
 
@@ -26,6 +26,7 @@ def load_sweep(result_dir):
         manifest = json.loads(path.read_text())
     except json.JSONDecodeError as e:
         raise FitError(f"{path}: malformed manifest: {e}") from None
+    named = (manifest.get("experiment") or {}).get("steady_start_us")
     points = {}
     for p in manifest["points"]:
         f = result_dir / p["file"]
@@ -35,46 +36,86 @@ def load_sweep(result_dir):
         if attrs.get("case_hash") != manifest["case_hash"]:
             raise FitError(f"{f}: belongs to another case (case_hash {attrs.get('case_hash')} "
                            f"≠ {manifest['case_hash']} in the manifest)")
-        points[p["index"]] = (attrs, steady_forces(hist) if len(hist["time"]) else None)
+        ok = attrs.get("status") == "complete" and len(hist["time"]) > 0
+        forces = steady_forces(hist, None if named is None else named * 1e-6) if ok else None
+        points[p["index"]] = (attrs, forces, hist)
     return manifest, points
 
 
 def fit_directory(result_dir, query_points=QUERY_POINTS):
-    """Fit a complete sweep; returns the fit.json body (also written to DIR/fit.json)."""
+    """Fit a sweep (failed or missing points excluded and named); returns the fit.json body
+    (also written to DIR/fit.json)."""
     manifest, results = load_sweep(result_dir)
     if manifest.get("experiment") is None:
         raise FitError(f"{result_dir}: experiment: the case has no [experiment] forces to fit to")
     exp = manifest["experiment"]
     Fc_exp, Ft_exp = exp["Fc_N_per_mm"], exp["Ft_N_per_mm"]
     mu0, q = manifest["mu0"], manifest["q"]
-    missing = [p for p in manifest["points"] if p["index"] not in results
-               or results[p["index"]][0].get("status") != "complete"]
-    if missing:
-        names = ", ".join(f"(μ0 = {p['mu0']:g}, q = {p['q']:g}): "
-                          f"{results[p['index']][0].get('status') if p['index'] in results else 'missing'}"
-                          for p in missing[:3])
-        more = f" and {len(missing) - 3} more" if len(missing) > 3 else ""
-        raise FitError(f"{result_dir}: {len(missing)} of {len(manifest['points'])} grid points "
-                       f"are not complete — {names}{more}; run the sweep again to resume")
     Fc = np.zeros((len(mu0), len(q)))
     Ft = np.zeros_like(Fc)
-    table = []
+    valid = np.zeros(Fc.shape, bool)
+    table, excluded = [], []
     for p in manifest["points"]:
         i, j = divmod(p["index"], len(q))
-        f = results[p["index"]][1]
-        Fc[i, j], Ft[i, j] = f["Fc"], f["Ft"]
+        row = dict(index=p["index"], mu0=p["mu0"], q=p["q"], file=p["file"])
+        if p["index"] not in results:
+            excluded.append(dict(row, status="missing", reason="no result file"))
+            continue
+        attrs, f, _ = results[p["index"]]
+        if f is None:
+            excluded.append(dict(row, status=attrs.get("status"),
+                                 reason=attrs.get("failure_reason", "")))
+            continue
+        Fc[i, j], Ft[i, j], valid[i, j] = f["Fc"], f["Ft"], True
         dfc, dft, df = relative_errors(f["Fc"], f["Ft"], Fc_exp, Ft_exp)
-        table.append(dict(index=p["index"], mu0=p["mu0"], q=p["q"], file=p["file"],
-                          Fc=f["Fc"], Ft=f["Ft"], Fc_std=f["Fc_std"], Ft_std=f["Ft_std"],
-                          err_Fc=float(dfc), err_Ft=float(dft), err_F=float(df)))
-    opt, _ = fit_surface(mu0, q, Fc, Ft, Fc_exp, Ft_exp, query_points)
+        table.append(dict(row, Fc=f["Fc"], Ft=f["Ft"], Fc_std=f["Fc_std"], Ft_std=f["Ft_std"],
+                          err_Fc=float(dfc), err_Ft=float(dft), err_F=float(df),
+                          window_start_s=f["window_start_s"], window_end_s=f["window_end_s"],
+                          window=f["window"]))
+    try:
+        opt, _ = fit_surface(mu0, q, Fc, Ft, Fc_exp, Ft_exp, valid, query_points)
+    except ValueError as e:
+        raise FitError(f"{result_dir}: {e}") from None
     body = dict(vars(opt))
     body.update(case_name=manifest["case_name"], case_hash=manifest["case_hash"],
                 experiment=exp, mu0_grid=mu0, q_grid=q, query_points=query_points,
-                method="bicubic interpolating spline of δF̂ (Eq. 17), query grid then L-BFGS-B",
-                steady_window=f"after {SETTLE_FRACTION:.0%} of the simulated time", points=table)
+                method=f"{opt.interpolation} of δF̂ (Eq. 17): {query_points} query points per "
+                       f"dimension, then L-BFGS-B on the same surface",
+                points=table, excluded=excluded)
+    write_fit(result_dir, body)
+    return body
+
+
+def write_fit(result_dir, body):
+    """DIR/fit.json, atomically."""
     out = Path(result_dir) / "fit.json"
     tmp = out.with_name(f".fit.json.{os.getpid()}.tmp")
     tmp.write_text(json.dumps(body, indent=1))
     os.replace(tmp, out)
-    return body
+    return out
+
+
+def verify_optimum(result_dir, body, progress=None):
+    """Re-simulate the sweep's case at the fitted (μ0, q) into DIR/verify/ and add the simulated
+    forces and Eq. (17) errors to the fit body (and fit.json)."""
+    import tomllib
+
+    from ..case.load import validate
+    from ..simulate import run_case
+    manifest = json.loads((Path(result_dir) / "manifest.json").read_text())
+    case = validate(tomllib.loads(manifest["case_toml"]), source=f"{result_dir}/manifest.json")
+    name = f"{case.name}_verify_mu0-{body['mu0']:.4g}_q-{body['q']:.4g}"
+    (res,) = run_case(case, Path(result_dir) / "verify", progress=progress,
+                      points=[(body["mu0"], body["q"])], names=[name])
+    exp = body["experiment"]
+    verify = dict(file=str(res.path), status=res.status, failure_reason=res.failure_reason)
+    if res.status == "complete":
+        named = exp.get("steady_start_us")
+        _, hist, _ = read_result(res.path)
+        f = steady_forces(hist, None if named is None else named * 1e-6)
+        dfc, dft, df = relative_errors(f["Fc"], f["Ft"], exp["Fc_N_per_mm"], exp["Ft_N_per_mm"])
+        verify.update(Fc=f["Fc"], Ft=f["Ft"], err_Fc=float(dfc), err_Ft=float(dft),
+                      err_F=float(df))
+    body["verify"] = verify
+    write_fit(result_dir, body)
+    return verify

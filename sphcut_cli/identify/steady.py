@@ -2,25 +2,41 @@
 import numpy as np
 
 SETTLE_FRACTION = 0.3   # the paper's forces settle after about 30 % of the cut
+CONTACT_FRACTION = 0.8  # contact is established once Fc reaches this share of its late mean
 
 
-def steady_window(time, settle_fraction=SETTLE_FRACTION):
-    """Rows of the history after settle_fraction of the simulated time (at least one row)."""
+def steady_start(time, Fc, settle_fraction=SETTLE_FRACTION):
+    """Detected start of the steady window [s]: the later of settle_fraction of the simulated
+    time and the first time Fc reaches CONTACT_FRACTION of its mean over the last half."""
+    time, Fc = np.asarray(time, float), np.asarray(Fc, float)
+    late = Fc[time > 0.5 * time[-1]]
+    reached = np.nonzero(Fc >= CONTACT_FRACTION * late.mean())[0] if late.size else []
+    t_contact = time[reached[0]] if len(reached) else time[-1]
+    return float(max(settle_fraction * time[-1], t_contact))
+
+
+def steady_window(time, start_s):
+    """Rows of the history whose interval ends after start_s (at least the last row)."""
     time = np.asarray(time, dtype=float)
-    keep = time > settle_fraction * time[-1]
+    keep = time > start_s
     if not keep.any():
         keep[-1] = True
     return keep
 
 
-def steady_forces(history, settle_fraction=SETTLE_FRACTION):
-    """Time-weighted means of Fc and Ft (N/mm) over the steady window and their standard
-    deviations across rows; rows are interval averages, so each is weighted by its interval."""
+def steady_forces(history, start_s=None):
+    """Time-weighted means of Fc and Ft (N/mm) over the steady window (from start_s, or detected)
+    and their standard deviations across rows; rows are interval averages, so each is weighted
+    by its interval."""
     t = np.asarray(history["time"], dtype=float)
+    detected = start_s is None
+    if detected:
+        start_s = steady_start(t, history["Fc"])
     dt = np.diff(np.concatenate([[0.0], t]))
-    keep = steady_window(t, settle_fraction)
+    keep = steady_window(t, start_s)
     w = dt[keep] / dt[keep].sum()
-    out = {"window_start_s": float(t[keep][0] - dt[keep][0]), "window_end_s": float(t[-1])}
+    out = {"window_start_s": float(t[keep][0] - dt[keep][0]), "window_end_s": float(t[-1]),
+           "window": "detected" if detected else "named in the case"}
     for name in ("Fc", "Ft"):
         v = np.asarray(history[name], dtype=float)[keep]
         mean = float((w * v).sum())

@@ -1,13 +1,15 @@
 """Eq. (17) errors and the cubic-spline error surface over the (μ0, q) grid (method.md §4).
 
-δFc = |Fc,exp − Fc|/Fc,exp, δFt likewise, δF̂ = √(δFc² + δFt²). The surface δF̂(μ0, q) is a
-bicubic interpolating spline of the grid samples, searched on a query grid of 50 points per
-dimension and the best query point polished by a bounded minimiser on the same spline.
+δFc = |Fc,exp − Fc|/Fc,exp, δFt likewise, δF̂ = √(δFc² + δFt²). On a complete grid the surface
+δF̂(μ0, q) is a bicubic interpolating spline of the samples (lower order where an axis has fewer
+than 4 values); with points missing, a piecewise-cubic Clough–Tocher interpolant of the rest. It is
+searched on a query grid of 50 points per dimension, as the paper does, and the best query point is
+then polished by a bounded continuous minimiser on the same surface; both are reported.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.interpolate import RectBivariateSpline
+from scipy.interpolate import CloughTocher2DInterpolator, RectBivariateSpline
 from scipy.optimize import minimize
 
 QUERY_POINTS = 50
@@ -26,39 +28,70 @@ def spline(mu0, q, values):
     return RectBivariateSpline(mu0, q, values, kx=kx, ky=ky, s=0)
 
 
+def interpolant(mu0, q, values, valid):
+    """f(μ0, q) → value (scalars): the grid spline, or Clough–Tocher over the valid points."""
+    if valid.all():
+        s = spline(mu0, q, values)
+        return lambda m, qq: float(s(m, qq)[0, 0])
+    M, Q = np.meshgrid(mu0, q, indexing="ij")
+    ct = CloughTocher2DInterpolator(np.column_stack([M[valid], Q[valid]]), values[valid])
+    return lambda m, qq: float(ct(m, qq))
+
+
 @dataclass
 class Optimum:
-    mu0: float
+    mu0: float              # continuous minimum of the surface
     q: float
-    err_F: float            # spline δF̂ at the optimum
-    err_Fc: float           # from the splines of Fc and Ft at the optimum
+    err_F: float            # surface δF̂ there
+    err_Fc: float           # from the interpolated Fc and Ft there
     err_Ft: float
     Fc: float
     Ft: float
-    sample_mu0: float       # best grid sample, for comparison
+    query_mu0: float        # best point of the 50 × 50 query grid (the paper's answer)
+    query_q: float
+    query_err_F: float
+    sample_mu0: float       # best simulated grid point
     sample_q: float
     sample_err_F: float
+    interpolation: str
+    warnings: list = field(default_factory=list)
 
 
-def fit_surface(mu0, q, Fc, Ft, Fc_exp, Ft_exp, query_points=QUERY_POINTS):
-    """The optimum (μ0, q) of the spline error surface of grid forces Fc[i, j], Ft[i, j]."""
+def fit_surface(mu0, q, Fc, Ft, Fc_exp, Ft_exp, valid=None, query_points=QUERY_POINTS):
+    """The optimum (μ0, q) of the error surface of grid forces Fc[i, j], Ft[i, j]; valid[i, j]
+    marks the points that have forces (default: all)."""
     mu0, q = np.asarray(mu0, float), np.asarray(q, float)
     Fc, Ft = np.asarray(Fc, float), np.asarray(Ft, float)
+    valid = np.ones(Fc.shape, bool) if valid is None else np.asarray(valid, bool)
     if len(mu0) < 2 or len(q) < 2:
         raise ValueError("the grid needs at least 2 values of μ0 and of q")
+    warnings = []
+    if valid.all():
+        kind = f"bicubic interpolating spline (orders {min(3, len(mu0) - 1)}, {min(3, len(q) - 1)})"
+        if min(len(mu0), len(q)) < 4:
+            warnings.append(f"grid {len(mu0)} × {len(q)} is smaller than 4 × 4: the spline "
+                            f"falls back to a lower order along the short axis")
+    else:
+        if valid.sum() < 4:
+            raise ValueError(f"only {valid.sum()} grid points have forces; need at least 4")
+        kind = "Clough–Tocher piecewise cubic over the available points"
+        warnings.append(f"{(~valid).sum()} grid point(s) excluded: the surface is a "
+                        f"Clough–Tocher interpolant of the other {valid.sum()}")
     _, _, err = relative_errors(Fc, Ft, Fc_exp, Ft_exp)
-    surface = spline(mu0, q, err)
+    surface = interpolant(mu0, q, np.where(valid, err, 0.0), valid)
     mq = np.linspace(mu0[0], mu0[-1], query_points)
     qq = np.linspace(q[0], q[-1], query_points)
-    grid = surface(mq, qq)
+    grid = np.array([[surface(a, b) for b in qq] for a in mq])
+    grid = np.where(np.isfinite(grid), grid, np.inf)
     i, j = np.unravel_index(np.argmin(grid), grid.shape)
-    res = minimize(lambda p: float(surface(p[0], p[1])[0, 0]), x0=[mq[i], qq[j]],
+    res = minimize(lambda p: surface(p[0], p[1]), x0=[mq[i], qq[j]],
                    bounds=[(mu0[0], mu0[-1]), (q[0], q[-1])], method="L-BFGS-B")
-    best = res.x if res.fun <= grid[i, j] else np.array([mq[i], qq[j]])
-    fc = float(spline(mu0, q, Fc)(best[0], best[1])[0, 0])
-    ft = float(spline(mu0, q, Ft)(best[0], best[1])[0, 0])
+    best = res.x if np.isfinite(res.fun) and res.fun <= grid[i, j] else np.array([mq[i], qq[j]])
+    fc = interpolant(mu0, q, np.where(valid, Fc, 0.0), valid)(best[0], best[1])
+    ft = interpolant(mu0, q, np.where(valid, Ft, 0.0), valid)(best[0], best[1])
     dfc, dft, _ = relative_errors(fc, ft, Fc_exp, Ft_exp)
-    si, sj = np.unravel_index(np.argmin(err), err.shape)
-    return Optimum(float(best[0]), float(best[1]), float(surface(best[0], best[1])[0, 0]),
-                   float(dfc), float(dft), fc, ft, float(mu0[si]), float(q[sj]),
-                   float(err[si, sj])), surface
+    masked = np.where(valid, err, np.inf)
+    si, sj = np.unravel_index(np.argmin(masked), masked.shape)
+    return Optimum(float(best[0]), float(best[1]), surface(best[0], best[1]), float(dfc),
+                   float(dft), fc, ft, float(mq[i]), float(qq[j]), float(grid[i, j]),
+                   float(mu0[si]), float(q[sj]), float(err[si, sj]), kind, warnings), surface

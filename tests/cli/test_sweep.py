@@ -69,7 +69,8 @@ def test_fit_of_the_sweep_writes_fit_json_and_plot(swept):
     assert r.exit_code == 0, r.output
     body = json.loads(r.stdout)
     assert 0.2 <= body["mu0"] <= 0.8 and 1.0 <= body["q"] <= 5.0
-    assert (out / "fit.json").exists() and (out / "fit.png").read_bytes()[:4] == b"\x89PNG"
+    assert (out / "fit.json").exists() and all((out / f).read_bytes()[:4] == b"\x89PNG"
+                                          for f in ("fit-surface.png", "fit-forces.png"))
 
 
 def test_shards_split_the_grid_disjointly_and_completely():
@@ -94,3 +95,32 @@ def test_bad_shard_is_a_one_line_error(text):
 def test_fit_of_a_directory_without_a_sweep_exits_2(tmp_path):
     r = runner.invoke(app, ["fit", str(tmp_path)])
     assert r.exit_code == 2 and "not a sweep directory" in r.stderr
+
+
+def test_fit_verify_resimulates_at_the_optimum(swept):
+    out, _ = swept
+    r = runner.invoke(app, ["fit", str(out), "--verify", "--json"])
+    assert r.exit_code == 0, r.output
+    body = json.loads(r.stdout)
+    v = body["verify"]
+    assert v["status"] == "complete"
+    attrs, _, _ = read_result(v["file"])
+    assert (attrs["mu0"], attrs["q"]) == pytest.approx((body["mu0"], body["q"]))
+    exp = body["experiment"]
+    assert v["err_Fc"] == pytest.approx(abs(exp["Fc_N_per_mm"] - v["Fc"]) / exp["Fc_N_per_mm"])
+
+
+@pytest.mark.parametrize("env, expected", [
+    ({}, (1, 1)),
+    ({"SLURM_ARRAY_TASK_ID": "0", "SLURM_ARRAY_TASK_COUNT": "5"}, (1, 5)),
+    ({"SLURM_ARRAY_TASK_ID": "3", "SLURM_ARRAY_TASK_COUNT": "5", "SLURM_ARRAY_TASK_MIN": "1"},
+     (3, 5)),
+])
+def test_shard_defaults_to_the_slurm_array_task(env, expected):
+    assert parse_shard(None, env) == expected
+
+
+def test_a_strided_slurm_array_needs_an_explicit_shard():
+    with pytest.raises(SweepError, match="--shard"):
+        parse_shard(None, {"SLURM_ARRAY_TASK_ID": "2", "SLURM_ARRAY_TASK_COUNT": "3",
+                           "SLURM_ARRAY_TASK_STEP": "2"})

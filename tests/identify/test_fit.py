@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sphcut_cli.identify.fit import FitError, fit_directory
-from sphcut_cli.identify.steady import steady_forces
+from sphcut_cli.identify.steady import steady_forces, steady_start
 from sphcut_cli.identify.surface import fit_surface, relative_errors
 from sphcut_cli.results.h5 import write_result
 
@@ -45,14 +45,25 @@ def test_spline_surface_finds_the_optimum_between_the_samples():
     # the best sample is a grid point, away from the optimum: why the spline is needed
     assert (opt.sample_mu0, opt.sample_q) == (0.77, 5.0)
     assert opt.err_F < opt.sample_err_F
+    # the paper's answer, the best of 50 query points per dimension, is within a query spacing
+    assert abs(opt.query_mu0 - MU_STAR) <= (MU0[-1] - MU0[0]) / 49
+    assert abs(opt.query_q - Q_STAR) <= (Q[-1] - Q[0]) / 49
 
 
 def test_steady_forces_are_time_weighted_over_the_window():
     t = np.array([1.0, 2.0, 4.0, 10.0])           # interval ends; intervals 1, 1, 2, 6
     h = {"time": t, "Fc": np.array([0.0, 0.0, 10.0, 20.0]), "Ft": np.array([0.0, 5.0, 5.0, 5.0])}
-    f = steady_forces(h)                           # window: t > 3 → the last two rows
+    f = steady_forces(h, start_s=3.0)              # window: t > 3 → the last two rows
     assert f["Fc"] == pytest.approx((2 * 10 + 6 * 20) / 8)
     assert f["Ft"] == pytest.approx(5.0) and f["Ft_std"] == pytest.approx(0.0)
+
+
+def test_steady_window_waits_for_contact_when_it_comes_after_30_percent():
+    t = np.linspace(1.0, 100.0, 100)
+    late_contact = np.where(t < 40.0, 0.0, 150.0)
+    assert steady_start(t, late_contact) == pytest.approx(40.0)
+    early_contact = np.where(t < 5.0, 0.0, 150.0)
+    assert steady_start(t, early_contact) == pytest.approx(30.0)      # the paper's 30 %
 
 
 def write_sweep(tmp_path, Fc, Ft, skip=()):
@@ -85,9 +96,21 @@ def test_fit_directory_reads_the_sweep_and_writes_fit_json(tmp_path):
         assert key in on_disk
 
 
-def test_fit_refuses_an_incomplete_sweep_in_one_line(tmp_path):
+def test_fit_excludes_and_names_a_missing_point(tmp_path):
     Fc, Ft = synthetic_forces(MU0, Q)
     write_sweep(tmp_path, Fc, Ft, skip={7})
+    body = fit_directory(tmp_path)
+    assert [p["index"] for p in body["excluded"]] == [7]
+    assert body["excluded"][0]["status"] == "missing"
+    assert "Clough–Tocher" in body["interpolation"] and body["warnings"]
+    # a piecewise cubic of the 24 others still finds the optimum near (μ*, q*)
+    assert body["mu0"] == pytest.approx(MU_STAR, abs=0.02)
+    assert body["q"] == pytest.approx(Q_STAR, abs=0.2)
+
+
+def test_fit_of_too_few_points_is_a_one_line_error(tmp_path):
+    Fc, Ft = synthetic_forces(MU0, Q)
+    write_sweep(tmp_path, Fc, Ft, skip=set(range(3, 25)))
     with pytest.raises(FitError) as e:
         fit_directory(tmp_path)
-    assert "1 of 25 grid points" in str(e.value) and "\n" not in str(e.value)
+    assert "only 3 grid points" in str(e.value) and "\n" not in str(e.value)

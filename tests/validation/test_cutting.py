@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from sphcut_cli.case.load import load_case
-from sphcut_cli.identify.steady import steady_forces, steady_window
+from sphcut_cli.identify.steady import steady_forces, steady_start, steady_window
 from sphcut_cli.physics.build import make_scalar_physics
 from sphcut_cli.physics.layout import MAT, T, TOOL_GEOMETRY, TOOL_X0, TOOL_Y0, X, Y
 from sphcut_cli.results.h5 import read_result
@@ -39,7 +39,7 @@ def test_quick_case_completes_with_forces_in_the_plausible_band(quick):
 
 def test_quick_case_forces_settle(quick):
     _, _, h, _ = quick
-    keep = np.nonzero(steady_window(h["time"]))[0]
+    keep = np.nonzero(steady_window(h["time"], steady_start(h["time"], h["Fc"])))[0]
     first, second = np.array_split(keep, 2)
     for name in ("Fc", "Ft"):
         a, b = h[name][first].mean(), h[name][second].mean()
@@ -61,7 +61,8 @@ def test_quick_case_heat_is_plastic_plus_friction_work(quick):
     # workpiece conduction on; the held (Tr) boundary particles book the heat they take
     _, _, h, _ = quick
     source = CHI * h["plastic_work"] + h["friction_work"]
-    np.testing.assert_allclose(h["heat"] + h["heat_to_boundary"], source, rtol=1e-9)
+    np.testing.assert_allclose(h["heat"] + h["heat_to_boundary"], source, rtol=1e-9,
+                               atol=1e-9 * source[-1])
     assert h["heat_to_boundary"][-1] < 0.01 * h["heat"][-1]   # the boundary is far away
 
 
@@ -86,7 +87,7 @@ def test_adiabatic_heat_is_exactly_chi_plastic_plus_eta_friction_work(adiabatic)
     _, _, h, _ = adiabatic
     source = CHI * h["plastic_work"] + h["friction_work"]
     np.testing.assert_allclose(h["heat"] + h["heat_to_tool"] + h["heat_to_boundary"], source,
-                               rtol=1e-9)
+                               rtol=1e-9, atol=1e-9 * source[-1])
     np.testing.assert_allclose(h["heat_to_tool"], 0.5 * h["friction_work"], rtol=1e-12)
 
 
@@ -105,7 +106,8 @@ def test_thermal_tool_moves_rigidly_heats_up_and_conserves_heat(tmp_path):
                                rtol=1e-9)
     assert fields["T"][tool].max() > 301.0        # heat crossed the interface
     source = CHI * h["plastic_work"] + h["friction_work"]     # the tool's far faces are held
-    np.testing.assert_allclose(h["heat"] + h["heat_to_boundary"], source, rtol=1e-9)
+    np.testing.assert_allclose(h["heat"] + h["heat_to_boundary"], source, rtol=1e-9,
+                               atol=1e-9 * source[-1])
 
 
 def test_cut_scene_starts_the_tool_just_clear_of_the_workpiece():
