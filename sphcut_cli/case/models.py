@@ -195,6 +195,10 @@ class CutCase(CaseBase):
         if cut.depth_mm >= wp.height_mm:
             raise ValueError(f"cut.depth_mm: must be < workpiece.height_mm ({wp.height_mm}), "
                              f"got {cut.depth_mm}")
+        if cut.length_mm > wp.length_mm - 2 * wp.height_mm:
+            raise ValueError(f"cut.length_mm: must leave twice the height uncut before the fixed "
+                             f"far end (≤ {wp.length_mm - 2 * wp.height_mm:g}), got "
+                             f"{cut.length_mm}")
         dx = wp.height_mm / (wp.particles_over_height - 1)
         across = cut.depth_mm / dx
         if across < 4 - 1e-9:

@@ -12,7 +12,7 @@ from ..physics.build import PhysicsOptions
 from ..physics.contact import lowest_point_offset, tool_geometry
 from ..physics.layout import (
     CASE, CP_LAW, CP_MU, CP_MU0, CP_Q, FIXED_TEMPERATURE, FIXED_VELOCITY, IMPX, IMPY, LAW_COULOMB,
-    LAW_TEMPERATURE, N_CP, N_TOOL, QTOOL, TOOL_ALPHA, TOOL_ETA, TOOL_GEOMETRY, TOOL_SHARE,
+    LAW_TEMPERATURE, MAT_RHO0, N_CP, N_TOOL, QTOOL, TOOL_ALPHA, TOOL_ETA, TOOL_GEOMETRY, TOOL_SHARE,
     TOOL_SPEED, TOOL_X0, TOOL_Y0, WFR,
 )
 from ..engine.health import HealthLimits
@@ -124,7 +124,7 @@ def build(case, points=None):
     dt = travel / speed / n_steps
 
     B, n1 = len(points), len(x)
-    rho1 = mat[material, 0]
+    rho1 = mat[material, MAT_RHO0]
     margin = 4 * dx
     box = (tip_x - size - margin, -margin, length + margin,
            height + l_cut + size + margin)

@@ -14,7 +14,7 @@ from tests.conftest import CASES
 
 runner = CliRunner()
 QUICK = str(CASES / "ti6al4v-quick.toml")
-TINY = ["--set", "workpiece.length_mm=0.6", "--set", "cut.length_mm=0.05",
+TINY = ["--set", "workpiece.length_mm=0.7", "--set", "cut.length_mm=0.05",
         "--set", "output.history_rows=20", "--set", "output.snapshots=1",
         "--set", "sweep.mu0=[0.2, 0.8]", "--set", "sweep.q=[1.0, 5.0]"]
 
