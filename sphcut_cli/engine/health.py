@@ -6,8 +6,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..physics.layout import (
-    CASE, FIXED_VELOCITY, FLAGS, MAT, MAT_RHO0, MINDIST, N_INTEGRATED, PID, RETURN_MAPPING_FAILED,
-    RHO, STATUS, X, Y,
+    CASE, DEPTH, FIXED_VELOCITY, FLAGS, MAT, MAT_RHO0, MINDIST, N_INTEGRATED, PID,
+    RETURN_MAPPING_FAILED, RHO, STATUS, X, Y,
 )
 
 FIELD_NAMES = ["x", "y", "vx", "vy", "rho", "Sxx", "Sxy", "Syy", "Szz", "T"]
@@ -25,6 +25,9 @@ class HealthLimits:
     # False: pairs closer than min_spacing are counted (the `paired_particles` history), not fatal;
     # for cutting, where single pairs form at the tool edge's stagnation point and the run goes on
     spacing_fatal: bool = True
+    # a particle this deep inside the rigid tool (× dx) is escaping through it: the penalty
+    # cannot hold it (speed or load too high for α_c m/dt²)
+    max_penetration_fraction: float = 0.5
 
 
 @dataclass
@@ -79,6 +82,13 @@ def check_case(st, sel, grid, dx, limits, energy, energy_budget, t, step):
         return Failure("density", f"ρ/ρ0 outside [{lo}, {hi}] (from {ratio.min():.3g} to "
                        f"{ratio.max():.3g}) at {len(idx)} particle(s): {_describe(st, idx)}",
                        t, step, _where(st, idx))
+    deep = st.cont[DEPTH, sel] > limits.max_penetration_fraction * dx
+    if deep.any():
+        idx = sel[deep]
+        return Failure("tool_penetration", f"{len(idx)} particle(s) deeper than "
+                       f"{limits.max_penetration_fraction} dx inside the tool (deepest "
+                       f"{st.cont[DEPTH, sel].max() / dx:.3g} dx), escaping through it: "
+                       f"{_describe(st, idx)}", t, step, _where(st, idx))
     moving = (iv[FLAGS, sel] & FIXED_VELOCITY) == 0
     near = (st.aux[MINDIST, sel] < limits.min_spacing_fraction * dx) & moving
     if limits.spacing_fatal and near.any():

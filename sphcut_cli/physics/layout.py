@@ -20,9 +20,10 @@ N_AUX = 6
 
 # contact, per workpiece particle: normal and friction force on it [N/m] (the friction force is
 # also the elastic–plastic history), and running sums kept per particle so that no step needs a
-# reduction: impulse Σ f dt [N s/m], friction work Σ |f_t||v_t| dt and the heat sent to the tool [J/m]
-FNX, FNY, FTX, FTY, IMPX, IMPY, WFR, QTOOL = range(8)
-N_CONTACT = 8
+# reduction: impulse Σ f dt [N s/m], friction work Σ |f_t||v_t| dt and the heat sent to the tool
+# [J/m]; the current penetration depth into the tool (≥ 0) [m], for the health check
+FNX, FNY, FTX, FTY, IMPX, IMPY, WFR, QTOOL, DEPTH = range(9)
+N_CONTACT = 9
 
 # integer columns: iv[field, i]
 CASE, MAT, FLAGS, PID, CELL, STATUS = range(6)

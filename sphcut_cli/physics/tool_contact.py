@@ -9,7 +9,7 @@ import math
 from numba import njit
 
 from .layout import (
-    CASE, CP_LAW, CP_MU, CP_MU0, CP_Q, FIXED_TEMPERATURE, FLAGS, FNX, FNY, FTX, FTY, IMPX, IMPY,
+    CASE, CP_LAW, CP_MU, CP_MU0, CP_Q, DEPTH, FIXED_TEMPERATURE, FLAGS, FNX, FNY, FTX, FTY, IMPX, IMPY,
     LAW_COULOMB, M, MAT, MAT_CP, MAT_MECHANICAL, MAT_TM, MAT_TR, QHELD, QTOOL, T, TOOL_ALPHA, TOOL_ETA,
     TOOL_SHARE, TOOL_SPEED, TOOL_X0, TOOL_Y0, VX, VY, WFR, X, Y,
 )
@@ -38,8 +38,9 @@ def make_contact_i(ph):
         py = s[Y, i] - tool[TOOL_Y0]
         gap, nx, ny = tool_gap(px, py, geom)
         if gap >= zero:
-            cont[FNX, i] = cont[FNY, i] = cont[FTX, i] = cont[FTY, i] = zero
+            cont[FNX, i] = cont[FNY, i] = cont[FTX, i] = cont[FTY, i] = cont[DEPTH, i] = zero
             return
+        cont[DEPTH, i] = -gap
         mass = s[M, i]
         alpha_c = tool[TOOL_ALPHA]
         fnx, fny = penalty_force(gap, nx, ny, mass, dt, alpha_c)

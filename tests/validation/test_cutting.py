@@ -120,3 +120,14 @@ def test_cut_scene_starts_the_tool_just_clear_of_the_workpiece():
             for x, y in zip(state.s[X, work], state.s[Y, work])]
     assert min(gaps) == pytest.approx(scene.dx, rel=1e-6)
     assert (state.s[T] == 300.0).all()
+
+
+def test_tool_driven_through_the_workpiece_at_absurd_speed_is_reported(tmp_path):
+    # 100 km/min: the tool advances ~0.2 dx a step, faster than the penalty can push back
+    _, res, _, snaps = cut(tmp_path, "workpiece.particles_over_height=13",
+                           "workpiece.length_mm=0.8", "cut.length_mm=0.1",
+                           "cut.speed_m_per_min=100000.0")
+    assert res.status == "failed"
+    assert res.failure_reason.startswith("tool_penetration:")
+    assert "dx inside the tool" in res.failure_reason and "#" in res.failure_reason
+    assert snaps[-1][0] > 0.0          # the state that failed is kept as the last snapshot
