@@ -195,6 +195,11 @@ class CutCase(CaseBase):
         if cut.depth_mm >= wp.height_mm:
             raise ValueError(f"cut.depth_mm: must be < workpiece.height_mm ({wp.height_mm}), "
                              f"got {cut.depth_mm}")
+        if self.tool.thermal and self.friction.heat_to_tool_fraction > 0:
+            # the share would leave the books without warming a tool particle
+            raise ValueError("friction.heat_to_tool_fraction: must be 0 with tool.thermal = true "
+                             "(the thermal tool takes its heat by conduction across the "
+                             "interface; a share deposited into tool particles is not modelled)")
         if cut.length_mm > wp.length_mm - 2 * wp.height_mm:
             raise ValueError(f"cut.length_mm: must leave twice the height uncut before the fixed "
                              f"far end (≤ {wp.length_mm - 2 * wp.height_mm:g}), got "

@@ -129,3 +129,10 @@ def test_sweep_of_a_validation_scene_is_one_line_exit_2():
 def test_mass_scaling_is_refused_until_it_is_implemented():
     with pytest.raises(CaseError, match=r"numerics.mass_scaling: only 1.0"):
         load_case(DEFAULT, ["numerics.mass_scaling=10.0"])
+
+
+def test_heat_share_for_a_thermal_tool_is_refused():
+    r = runner.invoke(app, ["run", str(DEFAULT), "--set", "tool.thermal=true",
+                            "--set", "friction.heat_to_tool_fraction=0.3"])
+    assert r.exit_code == 2 and len(r.stderr.strip().splitlines()) == 1
+    assert f"{DEFAULT}: friction.heat_to_tool_fraction: must be 0 with tool.thermal" in r.stderr
