@@ -91,26 +91,33 @@ def fit_plot(body, out):
     """The spline error surface δF̂(μ0, q) with the grid samples and the optimum (fit.json body)."""
     import numpy as np
 
-    from .identify.surface import relative_errors, spline
+    from .identify.surface import interpolant
     plt = _pyplot()
     mu0, q = np.array(body["mu0_grid"]), np.array(body["q_grid"])
     err = np.zeros((len(mu0), len(q)))
+    valid = np.zeros(err.shape, bool)
     for p in body["points"]:
         i, j = divmod(p["index"], len(q))
-        err[i, j] = p["err_F"]
-    mq, qq = np.linspace(mu0[0], mu0[-1], 200), np.linspace(q[0], q[-1], 200)
-    surf = spline(mu0, q, err)(mq, qq)
+        err[i, j], valid[i, j] = p["err_F"], True
+    mq, qq = np.linspace(mu0[0], mu0[-1], 120), np.linspace(q[0], q[-1], 120)
+    f = interpolant(mu0, q, err, valid)
+    surf = np.array([[f(a, b) for b in qq] for a in mq])
     fig, ax = plt.subplots(figsize=(6, 4.5), dpi=120)
     cs = ax.contourf(qq, mq, surf * 100, levels=30, cmap="viridis")
     fig.colorbar(cs, ax=ax, label="δF̂ (%)")
     Q, MU = np.meshgrid(q, mu0)
     ax.plot(Q.ravel(), MU.ravel(), "w.", ms=6, label="simulated grid points")
+    ax.plot(body["query_q"], body["query_mu0"], "wx", ms=9, mew=2,
+            label=f"best of {body['query_points']}² query points")
+    for x in body.get("excluded", []):
+        ax.plot(x["q"], x["mu0"], "rx", ms=9, mew=2)
     ax.plot(body["q"], body["mu0"], "r*", ms=14,
             label=f"optimum μ0 = {body['mu0']:.3g}, q = {body['q']:.3g} "
                   f"(δF̂ = {100 * body['err_F']:.1f} %)")
     ax.set_xlabel("q")
     ax.set_ylabel("μ0")
-    ax.set_title(f"{body['case_name']}: cubic-spline error surface")
+    ax.set_title(f"{body['case_name']}: δF̂ surface, {body['interpolation'].split(' (')[0]}",
+                 fontsize=8)
     ax.legend(fontsize=7, loc="upper right")
     fig.tight_layout()
     fig.savefig(out)
