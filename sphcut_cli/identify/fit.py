@@ -75,7 +75,8 @@ def fit_directory(result_dir, query_points=QUERY_POINTS):
     try:
         opt, _ = fit_surface(mu0, q, Fc, Ft, Fc_exp, Ft_exp, valid, query_points)
     except ValueError as e:
-        raise FitError(f"{result_dir}: {e}") from None
+        raise FitError(f"{result_dir}: {e} ({len(excluded)} of {len(manifest['points'])} "
+                       f"grid points missing or failed; run the sweep again to resume)") from None
     body = dict(vars(opt))
     body.update(case_name=manifest["case_name"], case_hash=manifest["case_hash"],
                 experiment=exp, mu0_grid=mu0, q_grid=q, query_points=query_points,

@@ -34,6 +34,9 @@ def interpolant(mu0, q, values, valid):
         s = spline(mu0, q, values)
         return lambda m, qq: float(s(m, qq)[0, 0])
     M, Q = np.meshgrid(mu0, q, indexing="ij")
+    if len(set(M[valid])) < 2 or len(set(Q[valid])) < 2:
+        raise ValueError("the grid points that have forces all share one μ0 or one q value: "
+                         "no surface can be fitted")
     ct = CloughTocher2DInterpolator(np.column_stack([M[valid], Q[valid]]), values[valid])
     return lambda m, qq: float(ct(m, qq))
 

@@ -114,3 +114,11 @@ def test_fit_of_too_few_points_is_a_one_line_error(tmp_path):
     with pytest.raises(FitError) as e:
         fit_directory(tmp_path)
     assert "only 3 grid points" in str(e.value) and "\n" not in str(e.value)
+
+
+def test_fit_of_points_on_one_line_is_a_one_line_error(tmp_path):
+    # a sweep stopped after its first μ0 row: five points, all at μ0 = 0.1
+    Fc, Ft = synthetic_forces(MU0, Q)
+    write_sweep(tmp_path, Fc, Ft, skip=set(range(5, 25)))
+    with pytest.raises(FitError, match="share one μ0 or one q"):
+        fit_directory(tmp_path)
