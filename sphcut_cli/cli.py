@@ -4,6 +4,7 @@ Exit status: 0 success · 1 a simulation failed · 2 bad input (one line naming 
 """
 import json
 import sys
+import time
 from pathlib import Path
 from typing import List, Optional
 
@@ -117,16 +118,15 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
         _fail(f"{case_file}: scene: a sweep needs scene = \"orthogonal_cut\", got "
               f"{case.scene!r}", 2)
     from .errors import Unavailable
-    from .sweep import SweepError, plan, run_sweep
+    from .sweep import SweepError, run_sweep
     out = out or Path("results") / case.name
     try:
-        todo, done = plan(case, out, shard, retry_failed)
-        err.print(f"sweep {case.name}: {len(todo) + len(done)} point(s) in this shard, "
-                  f"{len(done)} already done, {len(todo)} to run → {out}",
-                  markup=False, highlight=False, soft_wrap=True)
+        def announce(todo, done):
+            _say(f"sweep {case.name}: {len(todo) + len(done)} point(s) in this shard, "
+                 f"{len(done)} already done, {len(todo)} to run → {out}")
         with _progress(as_json) as progress:
             results, done = run_sweep(case, out, shard, batch, retry_failed, progress,
-                                      on_batch=_print_results)
+                                      on_batch=_print_results, on_plan=announce)
     except SweepError as e:
         _fail(str(e), 2)
     except Unavailable as e:
@@ -235,7 +235,6 @@ class _LogProgress:
         self.next, self.t0 = 0.1, None
 
     def __call__(self, step, total):
-        import time
         now = time.monotonic()
         if self.t0 is None or step < self.last:       # a new run (next batch)
             self.t0, self.next = now, 0.1

@@ -117,7 +117,7 @@ def plan(case, out_dir, shard=None, retry_failed=False):
 
 
 def run_sweep(case, out_dir, shard=None, batch=0, retry_failed=False, progress=None,
-              plots=True, on_batch=None):
+              plots=True, on_batch=None, on_plan=None):
     """Run the points of this shard not yet done, `batch` at a time (0: all in one batch).
     Returns (CaseResults of the points run now, {index: status} of those skipped)."""
     from .simulate import run_case
@@ -126,6 +126,8 @@ def run_sweep(case, out_dir, shard=None, batch=0, retry_failed=False, progress=N
     points = grid_points(case)
     digest = case_hash(case_to_toml(case))
     todo, done = plan(case, out_dir, shard, retry_failed)
+    if on_plan is not None:
+        on_plan(todo, done)
     write_manifest(out_dir, case, digest, points)
     size = len(todo) if batch <= 0 else batch
     results = []

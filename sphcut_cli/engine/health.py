@@ -89,8 +89,7 @@ def check_case(st, sel, grid, dx, limits, energy, energy_budget, t, step):
                        f"{limits.max_penetration_fraction} dx inside the tool (deepest "
                        f"{st.cont[DEPTH, sel].max() / dx:.3g} dx), escaping through it: "
                        f"{_describe(st, idx)}", t, step, _where(st, idx))
-    moving = (iv[FLAGS, sel] & FIXED_VELOCITY) == 0
-    near = (st.aux[MINDIST, sel] < limits.min_spacing_fraction * dx) & moving
+    near = _paired(st, sel, dx, limits)
     if limits.spacing_fatal and near.any():
         idx = sel[near]
         dmin = st.aux[MINDIST, sel].min()
@@ -105,10 +104,15 @@ def check_case(st, sel, grid, dx, limits, energy, energy_budget, t, step):
     return None
 
 
-def paired_particles(st, sel, dx, limits):
-    """How many moving particles of sel have a neighbour closer than min_spacing_fraction × dx."""
+def _paired(st, sel, dx, limits):
+    """Mask of the moving particles of sel with a neighbour closer than min_spacing × dx."""
     moving = (st.iv[FLAGS, sel] & FIXED_VELOCITY) == 0
-    return int(((st.aux[MINDIST, sel] < limits.min_spacing_fraction * dx) & moving).sum())
+    return (st.aux[MINDIST, sel] < limits.min_spacing_fraction * dx) & moving
+
+
+def paired_particles(st, sel, dx, limits):
+    """How many moving particles of sel are paired (the `paired_particles` history)."""
+    return int(_paired(st, sel, dx, limits).sum())
 
 
 def case_index(st, n_cases):

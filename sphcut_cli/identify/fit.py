@@ -38,7 +38,7 @@ def load_sweep(result_dir):
                            f"≠ {manifest['case_hash']} in the manifest)")
         ok = attrs.get("status") == "complete" and len(hist["time"]) > 0
         forces = steady_forces(hist, None if named is None else named * 1e-6) if ok else None
-        points[p["index"]] = (attrs, forces, hist)
+        points[p["index"]] = (attrs, forces)
     return manifest, points
 
 
@@ -61,7 +61,7 @@ def fit_directory(result_dir, query_points=QUERY_POINTS):
         if p["index"] not in results:
             excluded.append(dict(row, status="missing", reason="no result file"))
             continue
-        attrs, f, _ = results[p["index"]]
+        attrs, f = results[p["index"]]
         if f is None:
             excluded.append(dict(row, status=attrs.get("status"),
                                  reason=attrs.get("failure_reason", "")))
