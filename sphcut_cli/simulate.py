@@ -8,7 +8,6 @@ from . import __version__
 from .case.load import case_to_toml
 from .engine import stepper
 from .engine.health import paired_particles
-from .errors import Unavailable
 from .identify.steady import steady_forces
 from .physics.layout import EPS, M, MAT, MAT_CP, PID, QHELD, RHO, T, VX, VY, WPL, X, Y
 from .results.h5 import case_hash, write_result
@@ -17,11 +16,13 @@ from .scenes import build_scene
 
 
 def make_engine(name, options):
-    if name in ("auto", "cpu"):
-        from .engine.cpu import CpuEngine
-        return CpuEngine(options)
-    raise Unavailable("numerics.engine: the CUDA engine has not landed yet (issue #6); "
-                      "use engine = \"cpu\" or \"auto\"")
+    """The engine a case names: "auto" is the GPU where numba-cuda sees one, else the CPU."""
+    from .engine.cuda import gpu_available
+    if name == "cuda" or (name == "auto" and gpu_available()):
+        from .engine.cuda import CudaEngine
+        return CudaEngine(options)
+    from .engine.cpu import CpuEngine
+    return CpuEngine(options)
 
 
 def kinetic_energy(st, sel):

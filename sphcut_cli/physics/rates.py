@@ -34,18 +34,23 @@ def make_rates_i(ph, options):
         s, aux, cont, iv: particle arrays [field, particle]; start: cell starts; grid = (ncx, ncy,
         cells per case); mat: material table; num: numerical constants; d: rates out [SI units].
         """
-        h = num[NUM_H]
-        alpha, beta = num[NUM_ALPHA], num[NUM_BETA]
-        as_n, w_dx, xsph = num[NUM_AS_N], num[NUM_W_DX], num[NUM_XSPH]
+        # Positions, velocities and accumulated state are float64; with precision = "float32"
+        # the pair arithmetic runs in F on differences taken in float64 (numba-notes.md §6).
+        h = F(num[NUM_H])
+        alpha, beta = F(num[NUM_ALPHA]), F(num[NUM_BETA])
+        as_n, w_dx, xsph = F(num[NUM_AS_N]), F(num[NUM_W_DX]), F(num[NUM_XSPH])
         r2max = four * h * h
-        xi, yi, vxi, vyi, rhoi, Ti = s[X, i], s[Y, i], s[VX, i], s[VY, i], s[RHO, i], s[T, i]
+        xi, yi, vxi, vyi = s[X, i], s[Y, i], s[VX, i], s[VY, i]
+        rhoi, Ti = F(s[RHO, i]), F(s[T, i])
         mi = iv[MAT, i]
         mech_i = mat[mi, MAT_MECHANICAL] > half
-        k_i, cp_i = mat[mi, MAT_COND], mat[mi, MAT_CP]
-        p_i, c_i = aux[P, i], aux[C, i]
+        k_i, cp_i = F(mat[mi, MAT_COND]), F(mat[mi, MAT_CP])
+        p_i, c_i = F(aux[P, i]), F(aux[C, i])
         ri2 = one / (rhoi * rhoi)
-        txx_i, txy_i, tyy_i = (s[SXX, i] - p_i) * ri2, s[SXY, i] * ri2, (s[SYY, i] - p_i) * ri2
-        rxx_i, rxy_i, ryy_i = aux[RXX, i], aux[RXY, i], aux[RYY, i]
+        txx_i = (F(s[SXX, i]) - p_i) * ri2
+        txy_i = F(s[SXY, i]) * ri2
+        tyy_i = (F(s[SYY, i]) - p_i) * ri2
+        rxx_i, rxy_i, ryy_i = F(aux[RXX, i]), F(aux[RXY, i]), F(aux[RYY, i])
         lxx = lxy = lyx = lyy = ax = ay = xsx = xsy = heat = zero
         axx = axy = ayx = ayy = zero
         mind2 = big
@@ -63,8 +68,8 @@ def make_rates_i(ph, options):
             jb = start[row + max(cx - 1, 0)]
             je = start[row + min(cx + 1, ncx - 1) + 1]
             for j in range(jb, je):
-                dx = xi - s[X, j]
-                dy = yi - s[Y, j]
+                dx = F(xi - s[X, j])
+                dy = F(yi - s[Y, j])
                 r2 = dx * dx + dy * dy
                 if r2 >= r2max or j == i:
                     continue
@@ -73,15 +78,16 @@ def make_rates_i(ph, options):
                 dw = kernel_derivative(r, h) / r
                 gx = dw * dx
                 gy = dw * dy
-                rhoj = s[RHO, j]
-                vj = s[M, j] / rhoj
+                rhoj = F(s[RHO, j])
+                mass_j = F(s[M, j])
+                vj = mass_j / rhoj
                 mj = iv[MAT, j]
                 if COND:
-                    k_ij = pair_conductivity(k_i, mat[mj, MAT_COND])
-                    heat += pair_heat_flux(k_ij, Ti, s[T, j], r2, dx * gx + dy * gy, vj, h)
+                    k_ij = pair_conductivity(k_i, F(mat[mj, MAT_COND]))
+                    heat += pair_heat_flux(k_ij, Ti, F(s[T, j]), r2, dx * gx + dy * gy, vj, h)
                 if MECH and mech_i and mat[mj, MAT_MECHANICAL] > half:
-                    dvx = s[VX, j] - vxi
-                    dvy = s[VY, j] - vyi
+                    dvx = F(s[VX, j] - vxi)
+                    dvy = F(s[VY, j] - vyi)
                     lxx += vj * dvx * gx
                     lxy += vj * dvx * gy
                     lyx += vj * dvy * gx
@@ -91,20 +97,19 @@ def make_rates_i(ph, options):
                         axy -= vj * dx * gy
                         ayx -= vj * dy * gx
                         ayy -= vj * dy * gy
-                    pij = artificial_viscosity(-(dvx * dx + dvy * dy), r2, h, c_i, aux[C, j],
+                    pij = artificial_viscosity(-(dvx * dx + dvy * dy), r2, h, c_i, F(aux[C, j]),
                                                rhoi, rhoj, alpha, beta)
                     w = kernel_value(r, h)
                     rj2 = one / (rhoj * rhoj)
-                    pj = aux[P, j]
-                    txx = txx_i + (s[SXX, j] - pj) * rj2 - pij
-                    txy = txy_i + s[SXY, j] * rj2
-                    tyy = tyy_i + (s[SYY, j] - pj) * rj2 - pij
+                    pj = F(aux[P, j])
+                    txx = txx_i + (F(s[SXX, j]) - pj) * rj2 - pij
+                    txy = txy_i + F(s[SXY, j]) * rj2
+                    tyy = tyy_i + (F(s[SYY, j]) - pj) * rj2 - pij
                     if AS:
                         fn = (w / w_dx) ** as_n
-                        txx += fn * (rxx_i + aux[RXX, j])
-                        txy += fn * (rxy_i + aux[RXY, j])
-                        tyy += fn * (ryy_i + aux[RYY, j])
-                    mass_j = s[M, j]
+                        txx += fn * (rxx_i + F(aux[RXX, j]))
+                        txy += fn * (rxy_i + F(aux[RXY, j]))
+                        tyy += fn * (ryy_i + F(aux[RYY, j]))
                     ax += mass_j * (txx * gx + txy * gy)
                     ay += mass_j * (txy * gx + tyy * gy)
                     xw = xsph_weight(mass_j, rhoi, rhoj, w, xsph)

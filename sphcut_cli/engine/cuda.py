@@ -1,0 +1,95 @@
+"""CUDA engine: the whole batch on one GPU, state on the device for the whole run.
+
+Neighbour search, tool motion (from t, inside contact_i) and the force sums (per-particle running
+impulses, reduced on the host at output rows only) all stay on the device; the host copies the
+state back only when the stepper asks for an output row. Importing this module needs numba-cuda,
+not a GPU; building a CudaEngine needs a GPU (or the simulator).
+"""
+import numpy as np
+
+from ..errors import Unavailable
+from ..physics.build import PhysicsOptions
+
+BLOCK = 128
+COPIED = ("s", "s0", "d", "aux", "cont", "iv", "mat", "num", "tool", "cases")
+REORDERED = ("s", "d", "cont", "iv")
+RETURNED = ("s", "d", "aux", "cont", "iv")   # what the stepper, health checks and output read
+
+
+def gpu_available():
+    """True when numba-cuda sees a usable GPU (or runs its simulator); never raises."""
+    try:
+        from numba import cuda
+        return bool(cuda.is_available())
+    except Exception:   # a broken driver is "no GPU" for engine = "auto"
+        return False
+
+
+class CudaEngine:
+    """Advances a batch State on the GPU with the kernels of cuda_kernels."""
+
+    name = "cuda"
+
+    def __init__(self, options: PhysicsOptions):
+        if not gpu_available():
+            raise Unavailable("numerics.engine = \"cuda\": numba-cuda finds no CUDA GPU on this "
+                              "machine; use engine = \"auto\" or \"cpu\"")
+        from numba import config
+
+        from .cpu import make_cpu_kernels
+        from .cuda_kernels import compile_kernels
+        self.options = options
+        # the simulator runs a block as Python threads: keep its one-block scan small
+        self.scan_threads = 32 if config.ENABLE_CUDASIM else 512
+        self.k = compile_kernels(options, self.scan_threads)
+        self._derived = make_cpu_kernels(options)[4]
+
+    def prepare(self, state):
+        from numba import cuda
+        g = state.grid
+        n_cells = g.cells_per_case * g.n_cases
+        self.dev = {k: cuda.to_device(np.ascontiguousarray(getattr(state, k))) for k in COPIED}
+        self.spare = {k: cuda.device_array_like(self.dev[k]) for k in REORDERED}
+        self.gi = cuda.to_device(g.int_params())
+        self.gf = cuda.to_device(g.float_params())
+        self.count = cuda.to_device(np.zeros(n_cells, dtype=np.int64))
+        self.start = cuda.device_array(n_cells + 1, dtype=np.int64)
+        self.cursor = cuda.device_array(n_cells, dtype=np.int64)
+        self.perm = cuda.device_array(state.n, dtype=np.int64)
+        self.blocks = (state.n + BLOCK - 1) // BLOCK
+        self.cell_blocks = (n_cells + BLOCK - 1) // BLOCK
+
+    def step(self, state, dt, t=0.0):
+        """One predictor–corrector step of every case, then the contact at t + dt (as the CPU)."""
+        k, D, S = self.k, self.dev, self.spare
+        nb, b = self.blocks, BLOCK
+        k.cells[nb, b](D["s"], D["iv"], self.gf, self.gi, self.count)
+        k.scan[1, self.scan_threads](self.count, self.start, self.cursor)
+        k.place[nb, b](D["iv"], self.cursor, self.perm)
+        k.order[self.cell_blocks, b](self.start, self.perm)
+        k.reorder_predict[nb, b](D["s"], D["d"], D["cont"], D["iv"], self.perm, S["s"], S["d"],
+                                 S["cont"], S["iv"], D["s0"], D["aux"], D["mat"], D["num"],
+                                 float(dt))
+        for name in REORDERED:
+            D[name], S[name] = S[name], D[name]
+        k.rates[nb, b](D["s"], D["aux"], D["cont"], D["iv"], self.start, self.gi, D["mat"],
+                       D["num"], D["d"])
+        k.correct_contact[nb, b](D["s"], D["s0"], D["d"], D["cont"], D["iv"], D["mat"], D["num"],
+                                 D["tool"], D["cases"], float(t + dt), float(dt))
+
+    def host(self, state):
+        """Copy the device state into the host State (output rows only) and return it."""
+        for name in RETURNED:
+            host = getattr(state, name)
+            self.dev[name].copy_to_host(host)
+        return state
+
+    def derived(self, state):
+        """(p, von Mises, elastic energy) per particle, from the host copy of the last row."""
+        out = np.empty((3, state.n))
+        self._derived(state.s, state.iv, state.mat, out)
+        return out
+
+    def synchronize(self):
+        from numba import cuda
+        cuda.synchronize()

@@ -1,0 +1,94 @@
+"""Run by test_cuda_simulator.py in a fresh process with NUMBA_ENABLE_CUDASIM=1 and
+NUMBA_DISABLE_JIT=1 (the simulator cannot pass its arrays to compiled @njit bodies): the CUDA
+engine's launches and the CPU engine advance copies of one tiny two-case cut in contact with the
+tool; prints the largest relative difference of every array, in particle-id order, as JSON."""
+import copy
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+
+from numba import config  # noqa: E402
+
+from sphcut_cli.case.load import load_case  # noqa: E402
+from sphcut_cli.engine.cpu import CpuEngine  # noqa: E402
+from sphcut_cli.engine.cuda import CudaEngine  # noqa: E402
+from sphcut_cli.physics.layout import TOOL_X0  # noqa: E402
+from sphcut_cli.scenes import build_scene  # noqa: E402
+
+# 16 × 7 lattice nodes a case, 224 particles in the batch
+TINY = ["workpiece.length_mm=0.25", "workpiece.height_mm=0.1", "workpiece.particles_over_height=7",
+        "cut.depth_mm=0.07", "cut.length_mm=0.04"]
+
+
+def main(case_file, n_steps):
+    assert config.ENABLE_CUDASIM and config.DISABLE_JIT
+    case = load_case(case_file, TINY)
+    scene = build_scene(case, [(0.5, 2.0), (1.2, 4.0)])
+    state = scene.state()
+    state.tool[TOOL_X0] += 3.0 * scene.dx   # two lattice columns inside the tool from step 1
+    states = {}
+    for name, engine in (("cpu", CpuEngine(scene.options)), ("cuda", CudaEngine(scene.options))):
+        st = copy.deepcopy(state)
+        engine.prepare(st)
+        for k in range(n_steps):
+            engine.step(st, scene.dt, k * scene.dt)
+        states[name] = engine.host(st)
+    a, b = states["cpu"], states["cuda"]
+    ia, ib = a.by_id(), b.by_id()
+    report = {"n_particles": int(state.n), "n_cases": int(state.grid.n_cases),
+              "in_contact": int((np.abs(a.cont[0]) > 0).sum())}
+    for k in ("s", "d", "aux", "cont", "iv"):
+        x, y = getattr(a, k)[:, ia], getattr(b, k)[:, ib]
+        scale = np.maximum(np.abs(x).max(axis=1, keepdims=True), 1e-300)
+        report[k] = float((np.abs(x - y) / scale).max())
+    print(json.dumps(report))
+
+
+
+
+def sort_check(seed=7):
+    """The GPU cell sort (cells, scan, place, order) against the CPU's stable counting sort, with
+    the particles of each cell handed to the order kernel shuffled (as atomics may leave them)."""
+    from sphcut_cli.engine import neighbours
+    from sphcut_cli.engine.cuda_kernels import compile_kernels
+    from sphcut_cli.engine.state import Grid
+    from sphcut_cli.physics.build import PhysicsOptions
+    from sphcut_cli.physics.layout import CASE, CELL, N_INT, N_STATE, X, Y
+    rng = np.random.default_rng(seed)
+    n, grid = 300, Grid(0.0, 0.0, 0.1, 7, 5, 2)
+    s = np.zeros((N_STATE, n))
+    s[X], s[Y] = rng.uniform(-0.05, 0.75, n), rng.uniform(-0.05, 0.55, n)
+    iv = np.zeros((N_INT, n), dtype=np.int64)
+    iv[CASE] = rng.integers(0, 2, n)
+    n_cells = grid.cells_per_case * grid.n_cases
+    k = compile_kernels(PhysicsOptions(), 32)
+    count = np.zeros(n_cells, dtype=np.int64)
+    start, cursor, perm = (np.zeros(n_cells + 1, np.int64), np.zeros(n_cells, np.int64),
+                           np.zeros(n, np.int64))
+    gi, gf = grid.int_params(), grid.float_params()
+    k.cells[(n + 127) // 128, 128](s, iv, gf, gi, count)
+    k.scan[1, 32](count, start, cursor)
+    k.place[(n + 127) // 128, 128](iv, cursor, perm)
+    for c in range(n_cells):
+        rng.shuffle(perm[start[c]:start[c + 1]])
+    k.order[(n_cells + 127) // 128, 128](start, perm)
+    ref_iv = iv.copy()
+    neighbours.assign_cells(s, ref_iv, gf, gi)
+    ref_start, ref_perm = np.zeros(n_cells + 1, np.int64), np.zeros(n, np.int64)
+    neighbours.counting_sort(ref_iv, ref_start, ref_perm, np.zeros(n_cells, np.int64))
+    print(json.dumps({"cells_equal": bool((iv[CELL] == ref_iv[CELL]).all()),
+                      "start_equal": bool((start == ref_start).all()),
+                      "perm_equal": bool((perm == ref_perm).all()),
+                      "count_zeroed": bool((count == 0).all()),
+                      "occupied_cells": int((np.diff(start) > 0).sum())}))
+
+
+if __name__ == "__main__":
+    if sys.argv[1] == "sort":
+        sort_check()
+    else:
+        main(sys.argv[1], int(sys.argv[2]))
