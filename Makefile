@@ -6,7 +6,7 @@ BIN     = $(VENV)/bin
 STAMP   = $(VENV)/.installed
 export NUMBA_CACHE_DIR ?= $(CURDIR)/.numba_cache
 
-.PHONY: demo test env clean
+.PHONY: demo test env clean gpu-wheels
 
 env: $(STAMP)
 
@@ -27,6 +27,11 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+# Wheels for the GPU machines (Python 3.12, no network): what sphcut needs beyond their image.
+gpu-wheels:
+	$(PYTHON) -m pip download --quiet --dest gpu-wheels --only-binary=:all: \
+	    --python-version 3.12 --platform manylinux2014_x86_64 pydantic tomli-w
 
 clean:
 	rm -rf $(VENV) .numba_cache results

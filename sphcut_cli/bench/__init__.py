@@ -1,0 +1,1 @@
+"""sphcut bench: speed against size, accuracy against cost, stability, a peer side by side."""
