@@ -19,6 +19,8 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=N
                        "friction law μ(T) = μ0 [1 − θ^q] from measured cutting forces.")
 err = Console(stderr=True)
 
+CHECKPOINT_HELP = ("Save a checkpoint every this many seconds of wall time, and resume from "
+                   "the one a killed run left (0: no checkpoints).")
 SET_HELP = ("Override a case key, e.g. --set cut.speed_m_per_min=200 or "
             "--set numerics.engine=\"cpu\"; repeatable, typed and checked like the file.")
 
@@ -53,6 +55,8 @@ def run(case_file: Path = typer.Argument(..., help="Case file (.toml or .yaml)."
         set_: Optional[List[str]] = typer.Option(None, "--set", help=SET_HELP),
         print_case: bool = typer.Option(False, "--print-case",
                                         help="Print the resolved case as TOML and exit."),
+        checkpoint_every: float = typer.Option(300.0, "--checkpoint-every", min=0,
+                                               help=CHECKPOINT_HELP),
         as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout.")):
     """Simulate one case (a cut, or a validation scene) and write its HDF5 result file.
 
@@ -67,7 +71,8 @@ def run(case_file: Path = typer.Argument(..., help="Case file (.toml or .yaml)."
     from .simulate import run_case
     try:
         with _progress(as_json) as progress:
-            results = run_case(case, out, progress=progress)
+            results = run_case(case, out, progress=progress,
+                               checkpoint_every_s=checkpoint_every or None)
     except Unavailable as e:
         _fail(f"{case_file}: {e}", 2)
     failed = [r for r in results if r.status != "complete"]
@@ -107,6 +112,8 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
                                          "(0: all of this shard's)."),
           retry_failed: bool = typer.Option(False, "--retry-failed",
                                             help="Run again the points whose result failed."),
+          checkpoint_every: float = typer.Option(300.0, "--checkpoint-every", min=0,
+                                                 help=CHECKPOINT_HELP),
           as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout.")):
     """Simulate every (μ0, q) point of the case's grid, one result file per point.
 
@@ -125,8 +132,9 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
             _say(f"sweep {case.name}: {len(todo) + len(done)} point(s) in this shard, "
                  f"{len(done)} already done, {len(todo)} to run → {out}")
         with _progress(as_json) as progress:
-            results, done = run_sweep(case, out, shard, batch, retry_failed, progress,
-                                      on_batch=_print_results, on_plan=announce)
+            results, done, elsewhere = run_sweep(
+                case, out, shard, batch, retry_failed, progress, on_batch=_print_results,
+                on_plan=announce, checkpoint_every_s=checkpoint_every or None)
     except SweepError as e:
         _fail(str(e), 2)
     except Unavailable as e:
@@ -137,9 +145,11 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
     for r in failed:
         _say(f"  failed {r.name} (μ0 = {r.params['mu0']:g}, q = {r.params['q']:g}): "
              f"{r.failure_reason}")
+    for index, who in sorted(elsewhere.items()):
+        _say(f"  point {index} left alone: another sweep is running it ({who})")
     if as_json:
         print(json.dumps({"out": str(out), "run": [r.summary() for r in results],
-                          "skipped": len(done),
+                          "skipped": len(done), "elsewhere": sorted(elsewhere),
                           "failed": [r.name for r in results if r.status != "complete"]}))
     raise typer.Exit(1 if any(r.status != "complete" for r in results) else 0)
 

@@ -61,10 +61,14 @@ class CaseResult:
         return d
 
 
-def run_case(case, out_dir, progress=None, plots=True, points=None, names=None):
+def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
+             checkpoint_every_s=None):
     """Run every case of the scene's batch — for a cut, the grid points [(μ0, q), …] (default:
     the case's own friction) — and write one result file each (HDF5, its XDMF index and, for a
-    cut, PNG plots), named names[c] (default: the case name); return CaseResults."""
+    cut, PNG plots), named names[c] (default: the case name); return CaseResults.
+
+    checkpoint_every_s: save a checkpoint of the batch at this wall-clock interval and resume
+    from one left by a killed run (None: neither)."""
     scene = build_scene(case, points)
     engine = make_engine(case.numerics.engine, scene.options)
     state = scene.state()
@@ -79,6 +83,7 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None):
         snap_steps = {0} | {out_steps[k - 1] for k in
                             stepper.output_steps(len(out_steps), case.output.snapshots)}
     heat0 = {}
+    last_good, previous_good = {}, {}   # fields at the last two rows of each case
 
     def observe(st, t, step, active, groups):
         derived = engine.derived(state)
@@ -91,8 +96,10 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None):
                 heat0[c] = heat
             if not active[c]:
                 continue
+            fields = snapshot_fields(st, sel, derived, body_of)
             if step in snap_steps:
-                snaps[c].append((t, snapshot_fields(st, sel, derived, body_of)))
+                snaps[c].append((t, fields))
+            previous_good[c], last_good[c] = last_good.get(c), (t, fields)
             if step == 0:
                 continue
             r = rows[c]
@@ -105,16 +112,28 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None):
                               ("heat", heat - heat0[c])):
                 r.setdefault(name, []).append(val)
             for name, (_, fn) in scene.histories.items():
-                r.setdefault(name, []).append(fn(st, sel, t))
+                r.setdefault(name, []).append(fn(st, sel, t, r))
         return e
 
     def on_failure(st, c, sel, t, failure):
-        # the state that failed is kept as the last snapshot, to be looked at
+        # kept to be looked at: the last good state (the row before) and the state that failed
+        good = previous_good.get(c)
+        if good is not None and (not snaps[c] or snaps[c][-1][0] < good[0]):
+            snaps[c].append(good)
         if not snaps[c] or snaps[c][-1][0] != t:
-            snaps[c].append((t, snapshot_fields(st, sel, engine.derived(state), body_of)))
+            snaps[c].append(last_good[c])
 
+    names_out = names or [case.name if n_cases == 1 else f"{case.name}-{c}"
+                          for c in range(n_cases)]
+    checkpoint = None
+    if checkpoint_every_s is not None:
+        from .results.checkpoint import Checkpointer, checkpoint_path
+        path, key = checkpoint_path(out_dir, case_hash(case_to_toml(case)), names_out)
+        checkpoint = Checkpointer(path, key, checkpoint_every_s,
+                                  *_job_codec(rows, snaps, heat0, last_good))
     stats = stepper.run(engine, state, scene.dt, scene.n_steps, n_rows, observe, scene.dx,
-                        limits=scene.limits, progress=progress, on_failure=on_failure)
+                        limits=scene.limits, progress=progress, on_failure=on_failure,
+                        checkpoint=checkpoint)
     units = {"time": "s", "kinetic_energy": "J/m", "internal_energy": "J/m",
              "plastic_work": "J/m", "heat": "J/m", "paired_particles": "1",
              "heat_to_boundary": "J/m"}
@@ -125,13 +144,14 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None):
     for c in range(n_cases):
         run_c = stats.cases[c]
         params = scene.case_params[c]
-        name = names[c] if names else (case.name if n_cases == 1 else f"{case.name}-{c}")
+        name = names_out[c]
         path = Path(out_dir) / f"{name}.h5"
         reason = run_c.failure.reason() if run_c.failure else ""
         pps = stats.particle_steps_per_s
         attrs = dict(sphcut_version=__version__, case_toml=toml_text, case_hash=case_hash(toml_text),
                      engine=engine.name, precision=case.numerics.precision, status=run_c.status,
                      failure_reason=reason, n_particles=int(counts[c]), n_steps=stats.n_steps,
+                     resumed_at_step=stats.resumed_at_step,
                      dt_s=scene.dt, wall_time_s=stats.wall_time_s, particle_steps_per_s=pps,
                      **params)
         write_result(path, attrs, rows[c], units, snaps[c])
@@ -148,5 +168,36 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None):
         results.append(CaseResult(name, path, run_c.status, reason, int(counts[c]),
                                   stats.n_steps, scene.dt, stats.wall_time_s, pps, params,
                                   forces))
+    if checkpoint is not None:
+        checkpoint.remove()
     return results
+
+
+def _job_codec(rows, snaps, heat0, last_good):
+    """(dump, load) of what run_case gathers, for the checkpoint: rows and heat0 as JSON (floats
+    round-trip exactly), snapshot fields as arrays."""
+    def dump():
+        arrays, index = {}, {}
+        for c, items in list(snaps.items()) + [(f"good{c}", [v]) for c, v in last_good.items()
+                                               if v is not None]:
+            index[str(c)] = []
+            for k, (t, fields) in enumerate(items):
+                index[str(c)].append([t, sorted(fields)])
+                arrays.update({f"{c}/{k}/{name}": v for name, v in fields.items()})
+        meta = dict(rows={str(c): r for c, r in rows.items()},
+                    heat0={str(c): v for c, v in heat0.items()}, snaps=index)
+        return meta, arrays
+
+    def load(meta, arrays):
+        for c, r in meta["rows"].items():
+            rows[int(c)] = r
+        heat0.update({int(c): v for c, v in meta["heat0"].items()})
+        for key, items in meta["snaps"].items():
+            got = [(t, {name: arrays[f"{key}/{k}/{name}"] for name in names})
+                   for k, (t, names) in enumerate(items)]
+            if key.startswith("good"):
+                last_good[int(key[4:])] = got[0]
+            else:
+                snaps[int(key)] = got
+    return dump, load
 

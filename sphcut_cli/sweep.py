@@ -3,12 +3,19 @@ in batches (one engine state per batch), keep a manifest. No numerics here.
 
 Resume: a point is done when its result file exists with status "complete" (or "failed": a
 deterministic failure is not retried unless asked) and the same case hash, μ0 and q. Result files
-are written atomically, so a killed sweep leaves only whole files behind.
+are written atomically, so a killed sweep leaves only whole files behind; a batch that was running
+resumes from its last checkpoint.
+
+Concurrency: a point is run only under an exclusive lock on its own lock file (flock, released by
+the kernel when the holder dies), so two sweeps on one directory — shards of a job array, or the
+same command started twice — never run or write the same point; each skips what the other holds.
 """
+import fcntl
 import json
 import os
 import re
 import socket
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -116,13 +123,60 @@ def plan(case, out_dir, shard=None, retry_failed=False):
     return todo, done
 
 
+@contextmanager
+def point_locks(out_dir, case, points):
+    """Hold the lock of each point that no other process holds; yields (held, busy), busy being
+    {index: who holds it}."""
+    held, busy, files = [], {}, []
+    try:
+        for p in points:
+            path = Path(out_dir) / f".{Path(p.file_name(case.name)).stem}.lock"
+            f = open(path, "a+")
+            try:
+                fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                f.seek(0)
+                busy[p.index] = f.read().strip() or "another process"
+                f.close()
+                continue
+            f.seek(0)
+            f.truncate()
+            f.write(f"pid {os.getpid()} on {socket.gethostname()}")
+            f.flush()
+            files.append(f)
+            held.append(p)
+        yield held, busy
+    finally:
+        for f in files:
+            f.close()
+
+
+def remove_stale_temporaries(out_dir):
+    """Delete the temporary files that processes of this host killed mid-write left behind."""
+    host = socket.gethostname()
+    for tmp in Path(out_dir).glob(".*.tmp"):
+        m = re.search(r"\.(\d+)\.tmp$", tmp.name)
+        if m is None or not tmp.name.endswith(f".{host}.{m.group(1)}.tmp"):
+            continue   # another host's, or not ours
+        pid = int(m.group(1))
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            tmp.unlink(missing_ok=True)
+        except PermissionError:
+            pass
+
+
 def run_sweep(case, out_dir, shard=None, batch=0, retry_failed=False, progress=None,
-              plots=True, on_batch=None, on_plan=None):
-    """Run the points of this shard not yet done, `batch` at a time (0: all in one batch).
-    Returns (CaseResults of the points run now, {index: status} of those skipped)."""
+              plots=True, on_batch=None, on_plan=None, checkpoint_every_s=300.0):
+    """Run the points of this shard not yet done, `batch` at a time (0: all in one batch),
+    checkpointing each batch every checkpoint_every_s of wall time (None: never).
+    Returns (CaseResults of the points run now, {index: status} of those skipped, {index: who}
+    of those another process was running)."""
     from .simulate import run_case
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
+    remove_stale_temporaries(out_dir)
     points = grid_points(case)
     digest = case_hash(case_to_toml(case))
     todo, done = plan(case, out_dir, shard, retry_failed)
@@ -130,14 +184,25 @@ def run_sweep(case, out_dir, shard=None, batch=0, retry_failed=False, progress=N
         on_plan(todo, done)
     write_manifest(out_dir, case, digest, points)
     size = len(todo) if batch <= 0 else batch
-    results = []
+    results, elsewhere = [], {}
     for start in range(0, len(todo), max(size, 1)):
-        chunk = todo[start:start + size]
-        names = [Path(p.file_name(case.name)).stem for p in chunk]
-        batch_results = run_case(case, out_dir, progress=progress, plots=plots,
-                                 points=[(p.mu0, p.q) for p in chunk], names=names)
+        with point_locks(out_dir, case, todo[start:start + size]) as (held, busy):
+            elsewhere.update(busy)
+            chunk = []
+            for p in held:   # another sweep may have finished it since the plan
+                status = existing_status(out_dir / p.file_name(case.name), digest, p)
+                if status == "complete" or (status == "failed" and not retry_failed):
+                    done[p.index] = status
+                else:
+                    chunk.append(p)
+            if not chunk:
+                continue
+            names = [Path(p.file_name(case.name)).stem for p in chunk]
+            batch_results = run_case(case, out_dir, progress=progress, plots=plots,
+                                     points=[(p.mu0, p.q) for p in chunk], names=names,
+                                     checkpoint_every_s=checkpoint_every_s)
         results.extend(batch_results)
         write_manifest(out_dir, case, digest, points)
         if on_batch is not None:
             on_batch(batch_results)
-    return results, done
+    return results, done, elsewhere

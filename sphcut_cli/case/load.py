@@ -18,7 +18,13 @@ class CaseError(Exception):
 
     def __init__(self, source, key, message):
         self.source, self.key, self.message = str(source), key, message
-        super().__init__(f"{self.source}: {key + ': ' if key else ''}{message}")
+        text = f"{self.source}: {key + ': ' if key else ''}{message}"
+        super().__init__(_one_line(text))
+
+
+def _one_line(text):
+    """Control characters (a newline in a key, say) written as escapes: one line, always."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 def read_document(path):
@@ -131,7 +137,7 @@ def _format_error(model, err):
 
 def validate(doc, source="<case>"):
     scene = doc.get("scene")
-    if scene not in SCENES:
+    if not isinstance(scene, str) or scene not in SCENES:
         key = "scene"
         if scene is None:
             raise CaseError(source, key, f"required key is missing (one of {sorted(SCENES)})")

@@ -3,11 +3,10 @@
 One schema for TOML and YAML. Every section forbids unknown keys.
 """
 import math
+import os
 from typing import Annotated, Literal, Optional, Union
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
-
-MAX_PARTICLES = 50_000_000
 
 
 class Section(BaseModel):
@@ -169,6 +168,23 @@ class Numerics(Section):
         return self
 
 
+# host memory a particle takes: state, rates, aux and contact arrays, the CPU engine's sort
+# buffers and the fields of the two output rows kept for a failure (~1.3 kB), rounded up
+BYTES_PER_PARTICLE = 1600
+
+
+def machine_memory_bytes():
+    return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+
+
+def refuse_if_too_big(n_particles, key, value):
+    """A case whose particles would not fit in this machine's memory is refused up front."""
+    need, have = n_particles * BYTES_PER_PARTICLE, machine_memory_bytes()
+    if need > have:
+        raise ValueError(f"{key}: {value} makes about {n_particles:.3g} particles, which would "
+                         f"need {need / 1e9:.3g} GB; this machine has {have / 1e9:.3g} GB")
+
+
 class Output(Section):
     history_rows: Annotated[int, Field(ge=1, le=1_000_000)] = 200
     snapshots: Annotated[int, Field(ge=0, le=10_000)] = 5
@@ -200,7 +216,7 @@ class CutCase(CaseBase):
             raise ValueError("friction.heat_to_tool_fraction: must be 0 with tool.thermal = true "
                              "(the thermal tool takes its heat by conduction across the "
                              "interface; a share deposited into tool particles is not modelled)")
-        if cut.length_mm > wp.length_mm - 2 * wp.height_mm:
+        if cut.length_mm > (wp.length_mm - 2 * wp.height_mm) * (1 + 1e-9):   # round-off in mm
             raise ValueError(f"cut.length_mm: must leave twice the height uncut before the fixed "
                              f"far end (≤ {wp.length_mm - 2 * wp.height_mm:g}), got "
                              f"{cut.length_mm}")
@@ -210,7 +226,16 @@ class CutCase(CaseBase):
             raise ValueError(f"workpiece.particles_over_height: needs ≥ 4 particles across the "
                              f"depth of cut, got {across:.2f} (raise it to "
                              f"{math.ceil(4 * wp.height_mm / cut.depth_mm) + 1})")
+        refuse_if_too_big(self.particles(), "workpiece.particles_over_height",
+                          wp.particles_over_height)
         return self
+
+    def particles(self):
+        """Particles of one case: the workpiece lattice, and the tool's when it is thermal."""
+        wp = self.workpiece
+        dx = wp.height_mm / (wp.particles_over_height - 1)
+        n = wp.particles_over_height * (wp.length_mm / dx + 1)
+        return n * (1 + 0.6 * self.tool.thermal)
 
 
 class Plate(Section):
@@ -226,6 +251,14 @@ class Plate(Section):
 class PlateCase(CaseBase):
     scene: Literal["oscillating_plate"]
     plate: Plate
+
+    @model_validator(mode="after")
+    def _size(self):
+        p = self.plate
+        dx = p.thickness_m / (p.particles_over_thickness - 1)
+        n = p.particles_over_thickness * (p.length_m * (1 + p.clamp_length_fraction) / dx + 1)
+        refuse_if_too_big(n, "plate.particles_over_thickness", p.particles_over_thickness)
+        return self
 
 
 class Rings(Section):
@@ -249,6 +282,13 @@ class RingsCase(CaseBase):
     scene: Literal["rings"]
     rings: Rings
 
+    @model_validator(mode="after")
+    def _size(self):
+        r = self.rings
+        n = 2 * math.pi * (r.outer_radius_m ** 2 - r.inner_radius_m ** 2) / r.spacing_m ** 2
+        refuse_if_too_big(n, "rings.spacing_m", r.spacing_m)
+        return self
+
 
 class Heat(Section):
     length_m: Positive = 1e-3
@@ -270,6 +310,9 @@ class HeatCase(CaseBase):
     def _second(self):
         if self.scene == "heat_contact" and self.heat.second_material is None:
             raise ValueError("heat.second_material: required for scene 'heat_contact'")
+        h = self.heat
+        n = 2 * (h.length_m / h.spacing_m + 1) * (h.width_m / h.spacing_m + 1)
+        refuse_if_too_big(n, "heat.spacing_m", h.spacing_m)
         return self
 
 

@@ -1,10 +1,10 @@
 """The time loop, in one place: steps, output intervals, health checks."""
 import time
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from .health import HealthLimits, case_index, check_case
+from .health import Failure, HealthLimits, case_index, check_case
 
 
 @dataclass
@@ -21,6 +21,7 @@ class RunStats:
     cases: list = field(default_factory=list)
 
     timed_s: float = 0.0
+    resumed_at_step: int = 0
 
     @property
     def particle_steps_per_s(self):
@@ -35,7 +36,7 @@ def output_steps(n_steps, n_rows):
 
 
 def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), progress=None,
-        on_failure=None):
+        on_failure=None, checkpoint=None):
     """Advance state for n_steps of dt; call observe(host, t, step, active, groups) at each row,
     groups being the particle indices of each case.
 
@@ -43,17 +44,30 @@ def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), 
     so far (J/m); the energy is checked against the initial energy plus that work.
     Cases that fail are reported (on_failure(host, case, sel, t, failure) sees the state that
     failed) and no longer observed; the run stops when none is left.
+    checkpoint (results.checkpoint.Checkpointer): resume from it when it holds this run, and
+    save to it whenever it is due; a resumed run takes the same steps as an uninterrupted one.
     """
     n_cases = state.grid.n_cases
     stats = RunStats(cases=[CaseRun() for _ in range(n_cases)])
+    resumed = checkpoint.resume(state) if checkpoint is not None else None
     engine.prepare(state)
-    host = engine.host(state)
-    e0 = np.asarray(observe(host, 0.0, 0, _active(stats), case_index(host, n_cases)), float)[:, 0]
+    wall_before = 0.0
+    if resumed is None:
+        host = engine.host(state)
+        e0 = np.asarray(observe(host, 0.0, 0, _active(stats), case_index(host, n_cases)),
+                        float)[:, 0]
+        step = 0
+    else:
+        step, e0, saved_cases, wall_before = resumed
+        stats.cases = [CaseRun(c["status"], None if c["failure"] is None else
+                               Failure(**c["failure"])) for c in saved_cases]
+        stats.resumed_at_step = step
     rows = output_steps(n_steps, n_rows)
     t_start = time.perf_counter()
     t_timed, timed_steps = None, 0   # throughput excludes step 1 (JIT compilation)
-    step = 0
     for row_step in rows:
+        if row_step <= step:
+            continue
         while step < row_step:
             engine.step(state, dt, step * dt)
             step += 1
@@ -61,6 +75,9 @@ def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), 
                 t_timed = time.perf_counter()
             else:
                 timed_steps += state.n
+            if checkpoint is not None and step < row_step and checkpoint.due():
+                checkpoint.save(engine.host(state), step, e0, _saved(stats),
+                                wall_before + time.perf_counter() - t_start)
         t = step * dt
         host = engine.host(state)
         active = _active(stats)
@@ -79,15 +96,23 @@ def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), 
             progress(step, n_steps)
         if not any(_active(stats)):
             break
+        if checkpoint is not None and checkpoint.due():
+            checkpoint.save(host, step, e0, _saved(stats),
+                            wall_before + time.perf_counter() - t_start)
     stats.n_steps = step
     t_end = time.perf_counter()
-    stats.wall_time_s = t_end - t_start
+    stats.wall_time_s = wall_before + t_end - t_start
     stats.particle_steps = timed_steps
     stats.timed_s = t_end - t_timed if t_timed is not None else 0.0
     for c in stats.cases:
         if c.status == "running":
             c.status = "complete"
     return stats
+
+
+def _saved(stats):
+    return [dict(status=c.status, failure=None if c.failure is None else asdict(c.failure))
+            for c in stats.cases]
 
 
 def _active(stats):

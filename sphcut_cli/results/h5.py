@@ -5,6 +5,7 @@ Every dataset carries a `units` attribute. Written under a temporary name, then 
 """
 import hashlib
 import os
+import socket
 from pathlib import Path
 
 import h5py
@@ -25,7 +26,7 @@ def write_result(path, attrs, history, history_units, snapshots):
     snapshots: list of (time_s, {field: array})."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp = path.with_name(f".{path.name}.{socket.gethostname()}.{os.getpid()}.tmp")
     try:
         with h5py.File(tmp, "w") as f:
             for k, v in attrs.items():

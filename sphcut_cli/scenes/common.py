@@ -93,7 +93,10 @@ class Scene:
     n_steps: int
     options: PhysicsOptions
     n_cases: int = 1
-    histories: dict = field(default_factory=dict)   # name -> (units, fn(state, sel, t) -> float)
+    # name -> (units, fn(state, sel, t, past) -> float); past: the case's rows so far, with
+    # this row's time and the histories listed before this one (no state kept elsewhere, so
+    # that a run resumed from a checkpoint records the same rows)
+    histories: dict = field(default_factory=dict)
     case_params: list = field(default_factory=lambda: [{}])
     body: np.ndarray = None   # body index per particle (result field `body`)
     tool: np.ndarray = None   # rigid tool (layout TOOL_*), cutting only

@@ -11,7 +11,7 @@ import numpy as np
 from ..physics.build import PhysicsOptions
 from ..physics.contact import lowest_point_offset, tool_geometry
 from ..physics.layout import (
-    CASE, CP_LAW, CP_MU, CP_MU0, CP_Q, FIXED_TEMPERATURE, FIXED_VELOCITY, IMPX, IMPY, LAW_COULOMB,
+    CP_LAW, CP_MU, CP_MU0, CP_Q, FIXED_TEMPERATURE, FIXED_VELOCITY, IMPX, IMPY, LAW_COULOMB,
     LAW_TEMPERATURE, MAT_RHO0, N_CP, N_TOOL, QTOOL, TOOL_ALPHA, TOOL_ETA, TOOL_GEOMETRY, TOOL_SHARE,
     TOOL_SPEED, TOOL_X0, TOOL_Y0, WFR,
 )
@@ -133,33 +133,33 @@ def build(case, points=None):
         rho=np.tile(rho1, B), mass=np.tile(rho1 * dx * dx, B), T=np.full(B * n1, T_ref),
         material=np.tile(material, B), flags=np.tile(flags, B),
         case=np.repeat(np.arange(B), n1), mat=mat, num=num, box=box, dx=dx, dt=dt,
-        n_steps=n_steps, options=options, n_cases=B, histories=_histories(speed, B),
+        n_steps=n_steps, options=options, n_cases=B, histories=_histories(speed),
         case_params=[{"mu0": float(mu0), "q": float(q)} for mu0, q in points],
         body=np.tile(material, B), tool=tool, cases=friction_table(case, points),
         work_in=lambda st, sel: speed * float(st.cont[IMPX, sel].sum()),
         limits=HealthLimits(spacing_fatal=False))
 
 
-def _histories(speed, n_cases):
-    """Fc, Ft as interval averages (impulse change over the interval, N/mm) and the contact
-    energies (J/m), per case."""
-    last = {c: (0.0, 0.0, 0.0) for c in range(n_cases)}   # case -> (t, Σ impulse x, Σ impulse y)
-    force = {}
+def _histories(speed):
+    """Fc, Ft as interval averages (the impulse change since the last row, N/mm), from the
+    impulse sums recorded before them; the contact energies (J/m)."""
+    def impulse(component):
+        return lambda st, sel, t, past: float(st.cont[component, sel].sum())
 
-    def interval_force(st, sel, t):
-        c = int(st.iv[CASE, sel[0]])
-        if (c, t) not in force:
-            t0, ix0, iy0 = last[c]
-            ix, iy = float(st.cont[IMPX, sel].sum()), float(st.cont[IMPY, sel].sum())
+    def interval_force(name, sign):
+        def f(st, sel, t, past):
+            times, imp = past["time"], past[name]
+            t0, i0 = (times[-2], imp[-2]) if len(times) > 1 else (0.0, 0.0)
             # force on the workpiece per metre of depth; Fc opposes the tool, Ft pushes it up
-            force[c, t] = ((ix - ix0) / (t - t0) * 1e-3, -(iy - iy0) / (t - t0) * 1e-3)
-            last[c] = (t, ix, iy)
-        return force[c, t]
+            return sign * (imp[-1] - i0) / (times[-1] - t0) * 1e-3
+        return f
 
     return {
-        "Fc": ("N/mm", lambda st, sel, t: interval_force(st, sel, t)[0]),
-        "Ft": ("N/mm", lambda st, sel, t: interval_force(st, sel, t)[1]),
-        "tool_work": ("J/m", lambda st, sel, t: speed * float(st.cont[IMPX, sel].sum())),
-        "friction_work": ("J/m", lambda st, sel, t: float(st.cont[WFR, sel].sum())),
-        "heat_to_tool": ("J/m", lambda st, sel, t: float(st.cont[QTOOL, sel].sum())),
+        "impulse_x": ("N s/m", impulse(IMPX)),
+        "impulse_y": ("N s/m", impulse(IMPY)),
+        "Fc": ("N/mm", interval_force("impulse_x", 1.0)),
+        "Ft": ("N/mm", interval_force("impulse_y", -1.0)),
+        "tool_work": ("J/m", lambda st, sel, t, past: speed * past["impulse_x"][-1]),
+        "friction_work": ("J/m", lambda st, sel, t, past: float(st.cont[WFR, sel].sum())),
+        "heat_to_tool": ("J/m", lambda st, sel, t, past: float(st.cont[QTOOL, sel].sum())),
     }

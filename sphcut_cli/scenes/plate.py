@@ -46,7 +46,7 @@ def build(case):
     tip = np.nonzero(x > p.length_m - dx)[0]
     y_tip0 = float(y[tip].mean())
 
-    def tip_y(st, sel, t):
+    def tip_y(st, sel, t, past):
         at = np.isin(st.iv[PID, sel], tip)
         return float(st.s[Y, sel[at]].mean()) - y_tip0
 

@@ -36,7 +36,7 @@ def build(case):
     box = (-room, -room, room, room)
 
     def com_vx(ring):
-        def f(st, sel, t):
+        def f(st, sel, t, past):
             on = (st.iv[PID, sel] >= ring * n1) & (st.iv[PID, sel] < (ring + 1) * n1)
             idx = sel[on]
             return float((st.s[M, idx] * st.s[VX, idx]).sum() / st.s[M, idx].sum())

@@ -1,0 +1,41 @@
+"""Each health check, provoked the way SPH solid runs are known to fail, reports its own reason
+(check, time, step, particles) and the run keeps its last good state (issue #7). Spacing collapse
+(tensile instability) and tool penetration are provoked in test_gray_2001_plate.py and
+test_cutting.py."""
+import numpy as np
+import pytest
+
+from tests.validation.helpers import run
+
+PROVOKED = {
+    # CFL 3: the explicit step is unstable; energy is checked every row and grows first
+    "energy_growth": ("plate", ["numerics.cfl=3.0", "plate.end_time_s=0.05"]),
+    # the same blow-up seen only at the end (one row): by then the state is NaN
+    "non_finite": ("plate", ["numerics.cfl=3.0", "plate.end_time_s=0.05",
+                             "output.history_rows=1"]),
+    # rings at 2000 m/s (half the sound speed): the impact crushes the contact zone
+    "density": ("rings", ["rings.speed_m_per_s=2000", "rings.spacing_m=1e-3"]),
+    # rings at 1000 m/s, pairing not fatal: the splash throws particles out of the domain box
+    "left_domain": ("rings", ["rings.speed_m_per_s=1000", "rings.spacing_m=1e-3",
+                              "rings.end_time_s=6e-4", "numerics.stop_on_pairing=false"]),
+    # one Newton iteration for the Johnson–Cook return: it cannot converge at first yield
+    "return_mapping": ("../ti6al4v-quick", ["numerics.return_max_iterations=1",
+                                            "workpiece.length_mm=0.7", "cut.length_mm=0.05"]),
+}
+
+
+@pytest.mark.parametrize("check", PROVOKED)
+def test_provoked_failure_is_reported_by_its_own_check(tmp_path, check):
+    scene, overrides = PROVOKED[check]
+    _, res, history, snaps = run(tmp_path, scene, *overrides)
+    assert res.status == "failed"
+    assert res.failure_reason.startswith(check + ":"), res.failure_reason
+    assert " at t = " in res.failure_reason and "(step " in res.failure_reason
+    if check != "energy_growth":                 # a whole-case check names no particle
+        assert "#" in res.failure_reason         # particle ids and positions
+    t_fail = snaps[-1][0]
+    assert f"t = {t_fail:.6g} s" in res.failure_reason
+    if len(history["time"]) > 1:                 # the row before the failure is kept, whole
+        t_good, good = snaps[-2]
+        assert t_good < t_fail and t_good == history["time"][-2]
+        assert all(np.isfinite(v).all() for v in good.values())
