@@ -3,6 +3,7 @@
 Exit status: 0 success · 1 a simulation failed · 2 bad input (one line naming file and key).
 """
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -205,10 +206,45 @@ def _say(text):
 
 
 @app.command()
-def bench(out: Path = typer.Option(Path("bench"), "--out", help="Directory for bench.json."),
+def bench(suite: str = typer.Option("quick", "--suite",
+                                    help="quick (minutes on 2 cores), full (the paper's case at "
+                                         "growing resolution), tiny (seconds, for tests)."),
+          engine: str = typer.Option("cpu", "--engine", help="cpu or cuda (cuda also times "
+                                                             "the CPU, for the speedup)."),
+          out: Path = typer.Option(Path("bench"), "--out", help="Directory for bench.json "
+                                                                "and the charts."),
+          peer: bool = typer.Option(True, "--peer/--no-peer",
+                                    help="Run PySPH's rings beside sphcut's when PySPH is "
+                                         "installed."),
           as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout.")):
-    """Measure speed (particle-steps per second) and accuracy against exact answers."""
-    _fail("bench: the benchmark suite has not landed yet (issue #8)", 2)
+    """Chart speed against size, accuracy against cost, and where the methods fail.
+
+    Writes DIR/bench.json and DIR/bench-speed.png, bench-accuracy.png (error against wall time,
+    Pareto front marked) and bench-stability.png (which settings the health checks stop).
+    """
+    from .bench.suites import SUITES
+    if suite not in SUITES:
+        _fail(f"--suite: one of {sorted(SUITES)}, got {suite!r}", 2)
+    if engine not in ("cpu", "cuda"):
+        _fail(f"--engine: cpu or cuda, got {engine!r}", 2)
+    from .bench.charts import all_charts
+    from .bench.runner import run_suite
+    from .errors import Unavailable
+    try:
+        body = run_suite(suite, engine, say=_say, peer=peer)
+    except Unavailable as e:
+        _fail(str(e), 2)
+    body["command"] = (f"sphcut bench --suite {suite} --engine {engine} --out {out}"
+                       f"{'' if peer else ' --no-peer'}")
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / "bench.json"
+    tmp = out / f".bench.json.{os.getpid()}.tmp"
+    tmp.write_text(json.dumps(body, indent=1, default=float))
+    os.replace(tmp, path)
+    charts = all_charts(body, out)
+    _say(f"bench {suite} in {body['total_s']:.0f} s → {path}, " + ", ".join(map(str, charts)))
+    if as_json:
+        print(json.dumps(body, default=float))
 
 
 class _progress:

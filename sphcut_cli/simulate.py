@@ -31,11 +31,11 @@ def kinetic_energy(st, sel):
     return float(0.5 * (s[M, sel] * (s[VX, sel] ** 2 + s[VY, sel] ** 2)).sum())
 
 
-def snapshot_fields(st, sel, derived, body_of):
+def snapshot_fields(st, sel, derived, body_of, density_scale=1.0):
     order = sel[np.argsort(st.iv[PID, sel])]
     s = st.s
     return {"x": s[X, order], "y": s[Y, order], "vx": s[VX, order], "vy": s[VY, order],
-            "rho": s[RHO, order], "p": derived[0, order], "mises": derived[1, order],
+            "rho": s[RHO, order] / density_scale, "p": derived[0, order], "mises": derived[1, order],
             "eps_pl": s[EPS, order], "T": s[T, order],
             "body": body_of[st.iv[PID, order]].astype(np.int32),
             "id": st.iv[PID, order].astype(np.int64)}
@@ -96,7 +96,7 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
                 heat0[c] = heat
             if not active[c]:
                 continue
-            fields = snapshot_fields(st, sel, derived, body_of)
+            fields = snapshot_fields(st, sel, derived, body_of, scene.density_scale)
             if step in snap_steps:
                 snaps[c].append((t, fields))
             previous_good[c], last_good[c] = last_good.get(c), (t, fields)

@@ -147,7 +147,9 @@ class Numerics(Section):
     h_over_dx: Annotated[float, Field(ge=1.0, le=2.5)] = 1.5
     cfl: Annotated[float, Field(gt=0, le=3.0)] = 0.5
     xsph: Annotated[float, Field(ge=0, le=1)] = 0.15
-    mass_scaling: Annotated[float, Field(ge=1)] = 1.0
+    # inertia ×f for a √f larger time step (cutting only: ρ·f in the momentum equation and the
+    # sound speed, c_p/f so that ρc_p, the heat and the thermal time step stay physical)
+    mass_scaling: Annotated[float, Field(ge=1, le=10_000)] = 1.0
     contact_stiffness: Annotated[float, Field(gt=0, le=1)] = 0.1
     artificial_viscosity: ArtificialViscosity = ArtificialViscosity()
     artificial_stress: ArtificialStress = ArtificialStress()
@@ -159,13 +161,6 @@ class Numerics(Section):
     # history (false); unset: the scene's default (false for cutting, true elsewhere)
     stop_on_pairing: Optional[bool] = None
 
-    @model_validator(mode="after")
-    def _mass_scaling_not_yet(self):
-        # a larger dt without the matching larger inertia would silently break the CFL limit
-        if self.mass_scaling != 1.0:
-            raise ValueError(f"mass_scaling: only 1.0 until mass scaling lands (issue #8), "
-                             f"got {self.mass_scaling}")
-        return self
 
 
 # host memory a particle takes: state, rates, aux and contact arrays, the CPU engine's sort
@@ -194,6 +189,14 @@ class CaseBase(Section):
     name: Annotated[str, Field(min_length=1, max_length=200, pattern=r"^[A-Za-z0-9_.+-]+$")]
     numerics: Numerics = Numerics()
     output: Output = Output()
+
+    @model_validator(mode="after")
+    def _mass_scaling_only_where_quasi_static(self):
+        # the validation scenes measure dynamics (a period, a bounce) that inertia changes
+        if self.numerics.mass_scaling != 1.0 and getattr(self, "scene", "") != "orthogonal_cut":
+            raise ValueError(f"numerics.mass_scaling: must be 1 for scene {self.scene!r} (its "
+                             f"answer is dynamic), got {self.numerics.mass_scaling}")
+        return self
 
 
 class CutCase(CaseBase):

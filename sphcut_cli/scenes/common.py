@@ -102,6 +102,7 @@ class Scene:
     tool: np.ndarray = None   # rigid tool (layout TOOL_*), cutting only
     cases: np.ndarray = None  # per-case friction parameters [case, CP_*]
     work_in: object = None    # fn(state, sel) -> work done on the case from outside [J/m]
+    density_scale: float = 1.0   # mass scaling: the engine's ρ is this × the physical one
     limits: HealthLimits = HealthLimits()
 
     def __post_init__(self):

@@ -79,9 +79,10 @@ def build(case, points=None):
     material = np.full(len(x), WORKPIECE, dtype=np.int64)
     vx = np.zeros(len(x))
 
+    scale = case.numerics.mass_scaling   # inertia ×f, heat capacity per volume unchanged
     workpiece_row = material_row(
-        m.density_kg_m3, m.youngs_modulus_GPa * 1e9, m.poisson_ratio, m.conductivity_W_per_mK,
-        m.specific_heat_J_per_kgK,
+        m.density_kg_m3 * scale, m.youngs_modulus_GPa * 1e9, m.poisson_ratio,
+        m.conductivity_W_per_mK, m.specific_heat_J_per_kgK / scale,
         (jc.A_MPa * 1e6, jc.B_MPa * 1e6, jc.C, jc.m, jc.n, jc.reference_strain_rate_per_s),
         T_ref, m.melting_temperature_K, m.plastic_heat_fraction)
     tool_row = material_row(tl.density_kg_m3, conductivity=tl.conductivity_W_per_mK,
@@ -137,7 +138,7 @@ def build(case, points=None):
         case_params=[{"mu0": float(mu0), "q": float(q)} for mu0, q in points],
         body=np.tile(material, B), tool=tool, cases=friction_table(case, points),
         work_in=lambda st, sel: speed * float(st.cont[IMPX, sel].sum()),
-        limits=HealthLimits(spacing_fatal=False))
+        limits=HealthLimits(spacing_fatal=False), density_scale=scale)
 
 
 def _histories(speed):

@@ -126,9 +126,10 @@ def test_sweep_of_a_validation_scene_is_one_line_exit_2():
     assert f"{plate}: scene:" in r.stderr
 
 
-def test_mass_scaling_is_refused_until_it_is_implemented():
-    with pytest.raises(CaseError, match=r"numerics.mass_scaling: only 1.0"):
-        load_case(DEFAULT, ["numerics.mass_scaling=10.0"])
+def test_mass_scaling_is_refused_where_the_answer_is_dynamic():
+    assert load_case(DEFAULT, ["numerics.mass_scaling=10.0"]).numerics.mass_scaling == 10.0
+    with pytest.raises(CaseError, match=r"numerics.mass_scaling: must be 1 for scene"):
+        load_case(CASES / "validation" / "plate.toml", ["numerics.mass_scaling=10.0"])
 
 
 def test_heat_share_for_a_thermal_tool_is_refused():

@@ -47,7 +47,8 @@ def test_sweep_resumes_without_rerunning_complete_points(swept):
     stamps = [f.stat().st_mtime_ns for f in files]
     r = runner.invoke(app, ["sweep", QUICK, "--out", str(out), "--json", *TINY])
     assert r.exit_code == 0, r.output
-    assert json.loads(r.stdout) == {"out": str(out), "run": [], "skipped": 4, "failed": []}
+    assert json.loads(r.stdout) == {"out": str(out), "run": [], "skipped": 4, "elsewhere": [],
+                                    "failed": []}
     assert [f.stat().st_mtime_ns for f in files] == stamps
 
 

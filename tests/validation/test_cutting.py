@@ -131,3 +131,19 @@ def test_tool_driven_through_the_workpiece_at_absurd_speed_is_reported(tmp_path)
     assert res.failure_reason.startswith("tool_penetration:")
     assert "dx inside the tool" in res.failure_reason and "#" in res.failure_reason
     assert snaps[-1][0] > 0.0          # the state that failed is kept as the last snapshot
+
+
+def test_mass_scaling_buys_a_root_f_time_step_and_keeps_the_heat_books(tmp_path):
+    # f = 100: ρ·f in the momentum equation and the sound speed, so dt × √f = 10 (hand
+    # calculation from dt = CFL h/(c0 + v), c0 ≫ v); c_p/f keeps ρc_p, so heat is still exactly
+    # χ W_p + η W_f, and the reported density is the physical one
+    over = ["workpiece.particles_over_height=13", "workpiece.length_mm=1.0", "cut.length_mm=0.1"]
+    plain = build_scene(load_case(QUICK, over))
+    case, res, h, snaps = cut(tmp_path, *over, "numerics.mass_scaling=100")
+    assert res.status == "complete", res.failure_reason
+    assert abs(res.dt_s / plain.dt - 10.0) < 0.01
+    source = CHI * h["plastic_work"] + h["friction_work"]
+    np.testing.assert_allclose(h["heat"] + h["heat_to_boundary"], source, rtol=1e-9,
+                               atol=1e-9 * source[-1])
+    rho0 = case.workpiece.material.density_kg_m3
+    assert abs(np.median(snaps[-1][1]["rho"]) / rho0 - 1) < 0.01

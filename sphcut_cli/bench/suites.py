@@ -1,0 +1,99 @@
+"""What each bench suite runs: case files and overrides, nothing else.
+
+quick: a few minutes on 2 cores (the quick cut and short validation runs); full: the paper's case
+at growing resolution (hours on a CPU; minutes on a GPU); tiny: seconds, for the test suite.
+"""
+from dataclasses import dataclass, field
+
+PAPER, QUICK_CUT = "ti6al4v.toml", "ti6al4v-quick.toml"
+PLATE, HEAT = "validation/plate.toml", "validation/heat_step.toml"
+
+
+@dataclass(frozen=True)
+class Run:
+    group: str          # plate | heat | cut
+    label: str
+    case_file: str      # relative to cases/
+    overrides: tuple = ()
+    setting: dict = field(default_factory=dict, hash=False)
+
+
+@dataclass
+class Suite:
+    speed_rows: list            # particles_over_height of the paper case, for speed vs size
+    speed_seconds: float
+    accuracy: list              # Runs; the first cut run is the reference of the others
+    stability: list             # Runs
+
+
+def _cut(label, cut_len, rows, *extra, **setting):
+    over = (f"workpiece.particles_over_height={rows}", f"cut.length_mm={cut_len}",
+            "output.snapshots=1", *extra)
+    return Run("cut", label, QUICK_CUT, over, dict(rows=rows, **setting))
+
+
+def _accuracy(plate_n, plate_end, heat_dx, cut_len, cut_rows, ref_rows, wp_len):
+    runs = [Run("plate", f"plate n={n}", PLATE, (f"plate.particles_over_thickness={n}",
+                                                  f"plate.end_time_s={plate_end}"),
+                dict(particles_over_thickness=n)) for n in plate_n]
+    runs += [Run("heat", f"heat dx={dx * 1e6:g}um", HEAT, (f"heat.spacing_m={dx}",),
+                 dict(spacing_m=dx)) for dx in heat_dx]
+    wp = f"workpiece.length_mm={wp_len}"
+    mid = cut_rows[-1]
+    runs.append(_cut(f"cut rows={ref_rows} (reference)", cut_len, ref_rows, wp))
+    runs += [_cut(f"cut rows={r}", cut_len, r, wp) for r in cut_rows]
+    runs += [
+        _cut(f"cut rows={mid} fp32", cut_len, mid, wp, 'numerics.precision="float32"',
+             precision="float32"),
+        _cut(f"cut rows={mid} mass x10", cut_len, mid, wp, "numerics.mass_scaling=10",
+             mass_scaling=10),
+        _cut(f"cut rows={mid} mass x100", cut_len, mid, wp, "numerics.mass_scaling=100",
+             mass_scaling=100),
+        _cut(f"cut rows={mid} adiabatic", cut_len, mid, wp, "numerics.heat_conduction=false",
+             thermal="adiabatic"),
+        _cut(f"cut rows={mid} thermal tool", cut_len, mid, wp, "tool.thermal=true",
+             thermal="with tool"),
+    ]
+    return runs
+
+
+# one factor at a time around the defaults (CFL 0.5, artificial stress on, α = 1, h/dx 1.5 for
+# the cut, 1.3 for the plate)
+FACTORS = [("numerics.cfl", v) for v in (0.3, 0.8, 1.2)] + \
+          [("numerics.artificial_stress.epsilon", 0.0)] + \
+          [("numerics.artificial_viscosity.alpha", v) for v in (0.0, 0.5)] + \
+          [("numerics.h_over_dx", v) for v in (1.2, 2.0)]
+
+
+def _stability(plate_end, cut_len, cut_rows, wp_len):
+    runs = []
+    for scene, file, base in (
+            ("plate", PLATE, ("plate.tip_speed_fraction=0.05", f"plate.end_time_s={plate_end}")),
+            ("cut", QUICK_CUT, (f"workpiece.particles_over_height={cut_rows}",
+                                f"cut.length_mm={cut_len}", f"workpiece.length_mm={wp_len}",
+                                "output.snapshots=1"))):
+        runs.append(Run(scene, f"{scene} default", file, base, dict(setting="default")))
+        for key, value in FACTORS:
+            runs.append(Run(scene, f"{scene} {key.split('.')[-1]}={value}", file,
+                            base + (f"{key}={value}",), dict(setting=key, value=value)))
+    return runs
+
+
+SUITES = {
+    # seconds in a process whose kernels are compiled already: one run of each kind
+    "tiny": Suite(speed_rows=[13], speed_seconds=0.05,
+                  accuracy=[r for r in _accuracy([6], 0.25, [20e-6], 0.02, [13], 17, 0.7)
+                            if "fp32" not in r.label and "adiabatic" not in r.label
+                            and "x100" not in r.label and "tool" not in r.label],
+                  stability=[r for r in _stability(0.01, 0.02, 13, 0.7)
+                             if r.group == "plate" and r.label in ("plate default",
+                                                                   "plate cfl=0.8")]),
+    "quick": Suite(speed_rows=[13, 17, 25, 33], speed_seconds=1.0,
+                   accuracy=_accuracy([6, 8, 10], 0.32, [20e-6, 10e-6], 0.2, [13, 17, 21],
+                                      29, 1.0),
+                   stability=_stability(0.2, 0.1, 13, 0.7)),
+    "full": Suite(speed_rows=[21, 31, 41, 61], speed_seconds=3.0,
+                  accuracy=_accuracy([6, 8, 10, 14, 20], 0.32, [20e-6, 10e-6, 5e-6], 1.0,
+                                     [21, 31, 41], 61, 3.0),
+                  stability=_stability(0.2, 0.3, 17, 1.5)),
+}

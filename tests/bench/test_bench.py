@@ -1,0 +1,42 @@
+"""`sphcut bench` end to end on the tiny suite: bench.json holds speed, accuracy (with errors
+against the exact answers) and the stability map, and the three charts are PNGs."""
+import json
+import math
+
+from typer.testing import CliRunner
+
+from sphcut_cli.bench.metrics import pareto_front
+from sphcut_cli.cli import app
+
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def test_pareto_front_by_hand():
+    # (cost, error): b beats c; a is cheapest; d is dearer and worse than b
+    pts = [(1.0, 0.5), (2.0, 0.1), (3.0, 0.2), (4.0, 0.15), (5.0, 0.05)]
+    assert pareto_front(pts) == [0, 1, 4]
+
+
+def test_tiny_bench_writes_json_and_charts(tmp_path):
+    r = CliRunner().invoke(app, ["bench", "--suite", "tiny", "--out", str(tmp_path),
+                                 "--no-peer"])
+    assert r.exit_code == 0, r.output
+    body = json.loads((tmp_path / "bench.json").read_text())
+    assert body["suite"] == "tiny" and body["command"].startswith("sphcut bench")
+    (speed,) = body["speed"]
+    assert speed["n_particles"] == 13 * (round(2.0 / 0.025) + 1)    # the lattice, by hand
+    assert speed["particle_steps_per_s"] > 0 and speed["wall_s_per_mm"] > 0
+    acc = {a["label"]: a for a in body["accuracy"]}
+    assert all(a["status"] == "complete" for a in acc.values())
+    assert 0.0 < acc["plate n=6"]["error"] < 0.5          # coarse plate: softer, same order
+    assert 0.0 < acc["heat dx=20um"]["error"] < 0.3
+    assert acc["cut rows=17 (reference)"]["error"] == 0.0
+    assert math.isfinite(acc["cut rows=13 mass x10"]["error"])
+    assert any(a.get("pareto") for a in body["accuracy"])
+    stab = {s["label"]: s for s in body["stability"]}
+    assert stab["plate default"]["status"] == "complete"
+    # CFL 0.8 on h = 1.3 dx is dt > dx/c: the health checks stop it, it gives no numbers
+    assert stab["plate cfl=0.8"]["status"] == "failed"
+    assert stab["plate cfl=0.8"]["reason"].startswith("energy_growth")
+    for name in ("bench-speed.png", "bench-accuracy.png", "bench-stability.png"):
+        assert (tmp_path / name).read_bytes()[:8] == PNG
