@@ -115,16 +115,39 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
                                             help="Run again the points whose result failed."),
           checkpoint_every: float = typer.Option(300.0, "--checkpoint-every", min=0,
                                                  help=CHECKPOINT_HELP),
+          slurm: bool = typer.Option(False, "--slurm",
+                                     help="Write a Slurm job array (one task per shard) and a "
+                                          "dependent fit job to DIR/slurm instead of running."),
+          shards: int = typer.Option(0, "--shards", min=0,
+                                     help="Array tasks for --slurm (0: one per grid point)."),
+          partition: Optional[str] = typer.Option(None, "--partition", help="Slurm partition."),
+          time_limit: Optional[str] = typer.Option(None, "--time",
+                                                   help="Slurm time limit per task, "
+                                                        "e.g. 04:00:00."),
+          gpus_per_task: int = typer.Option(0, "--gpus-per-task", min=0,
+                                            help="GPUs per array task (Slurm)."),
+          sbatch_option: Optional[List[str]] = typer.Option(
+              None, "--sbatch-option", help="Extra #SBATCH line, e.g. --sbatch-option=--qos=long;"
+                                            " repeatable."),
+          submit: bool = typer.Option(False, "--submit",
+                                      help="With --slurm: submit the array and the fit, print "
+                                           "the job ids."),
           as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout.")):
     """Simulate every (μ0, q) point of the case's grid, one result file per point.
 
     Points already complete in the output directory are skipped, so a sweep that was stopped
-    resumes where it was; shards split the grid between jobs (e.g. a Slurm array).
+    resumes where it was; shards split the grid between jobs (e.g. a Slurm array: --slurm).
     """
     case = _load(case_file, set_)
     if case.scene != "orthogonal_cut":
         _fail(f"{case_file}: scene: a sweep needs scene = \"orthogonal_cut\", got "
               f"{case.scene!r}", 2)
+    if submit and not slurm:
+        _fail("--submit: only with --slurm", 2)
+    if slurm:
+        _slurm(case, out or Path("results") / case.name, shards, partition, time_limit,
+               gpus_per_task, sbatch_option or [], submit, as_json)
+        return
     from .errors import Unavailable
     from .sweep import SweepError, run_sweep
     out = out or Path("results") / case.name
@@ -153,6 +176,28 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
                           "skipped": len(done), "elsewhere": sorted(elsewhere),
                           "failed": [r.name for r in results if r.status != "complete"]}))
     raise typer.Exit(1 if any(r.status != "complete" for r in results) else 0)
+
+
+def _slurm(case, out, shards, partition, time_limit, gpus_per_task, extra, submit, as_json):
+    from .slurm import SlurmError, submit as submit_job, write_scripts
+    from .sweep import grid_points
+    n = shards or len(grid_points(case))
+    job = write_scripts(case, out, n, partition, time_limit, gpus_per_task, extra=extra)
+    _say(f"wrote {job.sweep_script} (array of {n} task(s)) and {job.fit_script}")
+    if submit:
+        try:
+            submit_job(job)
+        except SlurmError as e:
+            _fail(str(e), 1)
+        _say(f"submitted: sweep array job {job.sweep_job}, fit job {job.fit_job} "
+             f"(after the array) → {out}")
+    else:
+        _say(f"submit with: jid=$(sbatch --parsable {job.sweep_script}) && "
+             f"sbatch --dependency=afterany:$jid {job.fit_script}")
+    if as_json:
+        print(json.dumps({"sweep_script": str(job.sweep_script),
+                          "fit_script": str(job.fit_script), "shards": n,
+                          "sweep_job": job.sweep_job, "fit_job": job.fit_job}))
 
 
 @app.command()
