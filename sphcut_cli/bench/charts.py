@@ -24,10 +24,7 @@ def speed_chart(body, path):
         ax.legend()
     fig.suptitle(f"{body['machine']['cpu']} · {body['machine']['numba_threads']} threads",
                  fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def accuracy_chart(body, path):
@@ -49,10 +46,7 @@ def accuracy_chart(body, path):
            title="accuracy against cost (lines: Pareto front of each group)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def stability_chart(body, path):
@@ -79,6 +73,10 @@ def stability_chart(body, path):
     ax.set_yticks([i + 0.5 for i in range(len(labels))], labels, fontsize=7)
     ax.set_title("stability map (one factor at a time; red: stopped by that health check)",
                  fontsize=8)
+    return _save(fig, path)
+
+
+def _save(fig, path):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -114,11 +114,6 @@ def test_resolved_case_prints_as_toml_and_reloads(tmp_path):
     assert load_case(path) == load_case(DEFAULT, ["friction.mu0=0.5"])
 
 
-def test_bench_not_landed_says_so_and_exits_2():
-    r = runner.invoke(app, ["bench"])
-    assert r.exit_code == 2 and "issue #8" in r.stderr
-
-
 def test_sweep_of_a_validation_scene_is_one_line_exit_2():
     plate = CASES / "validation" / "plate.toml"
     r = runner.invoke(app, ["sweep", str(plate)])

@@ -134,14 +134,17 @@ def test_tool_driven_through_the_workpiece_at_absurd_speed_is_reported(tmp_path)
 
 
 def test_mass_scaling_buys_a_root_f_time_step_and_keeps_the_heat_books(tmp_path):
-    # f = 100: ρ·f in the momentum equation and the sound speed, so dt × √f = 10 (hand
-    # calculation from dt = CFL h/(c0 + v), c0 ≫ v); c_p/f keeps ρc_p, so heat is still exactly
-    # χ W_p + η W_f, and the reported density is the physical one
+    # f = 100: ρ·f in the momentum equation and the sound speed, so with dt = CFL h/(c0 + v)
+    # the step grows by (c0 + v)/(c0/√f + v) ≈ 9.91 (c0 = √(K/ρ0) by hand, v the cutting speed);
+    # c_p/f keeps ρc_p, so heat is still exactly χ W_p + η W_f; the density reported is physical
     over = ["workpiece.particles_over_height=13", "workpiece.length_mm=1.0", "cut.length_mm=0.1"]
     plain = build_scene(load_case(QUICK, over))
     case, res, h, snaps = cut(tmp_path, *over, "numerics.mass_scaling=100")
     assert res.status == "complete", res.failure_reason
-    assert abs(res.dt_s / plain.dt - 10.0) < 0.01
+    m = case.workpiece.material
+    c0 = (m.youngs_modulus_GPa * 1e9 / (3 * (1 - 2 * m.poisson_ratio)) / m.density_kg_m3) ** 0.5
+    v = case.cut.speed_m_per_min / 60
+    assert res.dt_s / plain.dt == pytest.approx((c0 + v) / (c0 / 10 + v), rel=2e-3)
     source = CHI * h["plastic_work"] + h["friction_work"]
     np.testing.assert_allclose(h["heat"] + h["heat_to_boundary"], source, rtol=1e-9,
                                atol=1e-9 * source[-1])
