@@ -17,6 +17,8 @@ def speed_chart(body, path):
         n = [r["n_particles"] for r in rs]
         a.loglog(n, [r["particle_steps_per_s"] for r in rs], "o-", label=engine)
         b.loglog(n, [r["wall_s_per_mm"] for r in rs], "o-", label=engine)
+    pps = [r["particle_steps_per_s"] for r in body["speed"]]
+    a.set_ylim(min(pps) / 3, max(pps) * 3)      # a decade or more: noise does not look like trend
     a.set(xlabel="particles", ylabel="particle-steps / s", title="throughput (bare step)")
     b.set(xlabel="particles", ylabel="wall s per mm of cut", title="cost of the cut")
     for ax in (a, b):

@@ -19,7 +19,7 @@ def _period(tmp_path, *overrides):
     return 2 * (tc[1] - tc[0]) if len(tc) > 1 else 2 * tc[0]
 
 
-@pytest.mark.xfail(strict=True, reason="#3: H/dx = 10 gives 0.292 s (+15 %); the free-surface "
+@pytest.mark.xfail(strict=True, reason="#3: H/dx = 10 gives 0.303 s (+19 %); the free-surface "
                    "truncation of the SPH stress divergence softens bending at first order in dx")
 def test_period_within_2_percent_at_H_over_dx_10(tmp_path):
     assert _period(tmp_path, "plate.end_time_s=0.32") == pytest.approx(T_THEORY, rel=0.02)
