@@ -2,7 +2,13 @@
 the experiment; the grid around it is simulated in the same batch and fitted. What was found
 (printed with -s): the thrust force follows μ0 and q, the cutting force scatters between
 neighbouring points by more than its trend, so at this resolution δF̂ has a valley and μ0 is not
-recovered to 0.05 (the strict xfail below carries the numbers)."""
+recovered to 0.05 (the strict xfail below carries the numbers).
+
+Finer, the same experiment (run once, session 3, not in CI): 17 rows gave μ0 = 0.74, q = 2.50;
+21 rows gave μ0 = 0.51, q = 4.39 (Fc scatter 1.9 % and 2.2 % between neighbours). At 21 rows Ft
+alone, interpolated along q = 2.5, gives μ0 = 0.62: Ft rises with both μ0 and q, so its
+contours run diagonally through the grid, and Fc, nearly flat, adds scatter rather than a second
+direction. Refining does not cure it; the pair (Fc, Ft) pins one combination of μ0 and q."""
 import numpy as np
 import pytest
 
