@@ -110,7 +110,8 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
                                                    "every N-th grid point from the K-th."),
           batch: int = typer.Option(0, "--batch", min=0,
                                     help="Grid points advanced together in one engine state "
-                                         "(0: all of this shard's)."),
+                                         "(0: all of this shard's that fit in half the "
+                                         "memory)."),
           retry_failed: bool = typer.Option(False, "--retry-failed",
                                             help="Run again the points whose result failed."),
           checkpoint_every: float = typer.Option(300.0, "--checkpoint-every", min=0,

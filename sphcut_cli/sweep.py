@@ -123,6 +123,13 @@ def plan(case, out_dir, shard=None, retry_failed=False):
     return todo, done
 
 
+def memory_batch_limit(case, share=0.5):
+    """How many grid points fit in one batch in `share` of this machine's memory."""
+    from .case.models import BYTES_PER_PARTICLE, machine_memory_bytes
+    per_point = case.particles() * BYTES_PER_PARTICLE
+    return max(1, int(share * machine_memory_bytes() // per_point))
+
+
 @contextmanager
 def point_locks(out_dir, case, points):
     """Hold the lock of each point that no other process holds; yields (held, busy), busy being
@@ -169,7 +176,8 @@ def remove_stale_temporaries(out_dir):
 
 def run_sweep(case, out_dir, shard=None, batch=0, retry_failed=False, progress=None,
               plots=True, on_batch=None, on_plan=None, checkpoint_every_s=300.0):
-    """Run the points of this shard not yet done, `batch` at a time (0: all in one batch),
+    """Run the points of this shard not yet done, `batch` at a time (0: all in one batch, or as
+    many as fit in half the machine's memory),
     checkpointing each batch every checkpoint_every_s of wall time (None: never).
     Returns (CaseResults of the points run now, {index: status} of those skipped, {index: who}
     of those another process was running)."""
@@ -183,7 +191,7 @@ def run_sweep(case, out_dir, shard=None, batch=0, retry_failed=False, progress=N
     if on_plan is not None:
         on_plan(todo, done)
     write_manifest(out_dir, case, digest, points)
-    size = len(todo) if batch <= 0 else batch
+    size = batch if batch > 0 else min(len(todo), memory_batch_limit(case))
     results, elsewhere = [], {}
     for start in range(0, len(todo), max(size, 1)):
         with point_locks(out_dir, case, todo[start:start + size]) as (held, busy):

@@ -25,7 +25,7 @@ def enable_offline_ptx(cc=(9, 0)):
 
 def compile_ptx(options, name, cc=(9, 0), scan_threads=512):
     """PTX of one sphcut kernel for one physics build (needs the NVVM and NVRTC wheels)."""
-    from numba import cuda, types
+    from numba import cuda
 
     from .cuda_kernels import SIGNATURES, kernel_functions
     enable_offline_ptx(cc)

@@ -9,7 +9,6 @@ import sys
 import time
 
 import numpy as np
-import pytest
 
 from sphcut_cli.case.load import load_case
 from sphcut_cli.results.h5 import read_result
@@ -100,3 +99,14 @@ def test_a_point_locked_by_another_sweep_is_left_alone(tmp_path):
     assert list(elsewhere) == [first.index] and f"pid {os.getpid()}" in elsewhere[first.index]
     results, done, elsewhere = run_sweep(case, tmp_path, plots=False, checkpoint_every_s=None)
     assert [r.params["mu0"] for r in results] == [first.mu0] and not elsewhere
+
+
+def test_a_sweep_too_big_for_memory_is_split_into_batches(tmp_path, monkeypatch):
+    import sphcut_cli.case.models as models
+    case = load_case(QUICK, SETS + ["cut.length_mm=0.02"])
+    one_point = case.particles() * models.BYTES_PER_PARTICLE
+    monkeypatch.setattr(models, "machine_memory_bytes", lambda: int(2.5 * one_point))
+    batches = []
+    run_sweep(case, tmp_path, plots=False, checkpoint_every_s=None,
+              on_batch=lambda results: batches.append(len(results)))
+    assert batches == [1, 1]     # half of 2.5 points' memory holds one point

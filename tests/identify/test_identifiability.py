@@ -14,7 +14,7 @@ import pytest
 
 from sphcut_cli.case.load import load_case
 from sphcut_cli.identify.steady import steady_forces
-from sphcut_cli.identify.surface import fit_surface, relative_errors
+from sphcut_cli.identify.surface import fit_surface
 from sphcut_cli.results.h5 import read_result
 from sphcut_cli.simulate import run_case
 from tests.conftest import CASES
