@@ -229,6 +229,15 @@ def fit(result_dir: Path = typer.Argument(..., help="Directory written by `sphcu
          f"δFt = {100 * body['err_Ft']:.1f} %); query grid: μ0 = {body['query_mu0']:.4g}, "
          f"q = {body['query_q']:.4g}; best sample: μ0 = {body['sample_mu0']:g}, "
          f"q = {body['sample_q']:g}, δF̂ = {100 * body['sample_err_F']:.2f} %")
+    if body["mu0_interval"]:
+        _say(f"within the forces' scatter (δF̂ ± {100 * body['noise_err_F']:.1f} %): "
+             f"μ0 in [{body['mu0_interval'][0]:.3g}, {body['mu0_interval'][1]:.3g}], "
+             f"q in [{body['q_interval'][0]:.3g}, {body['q_interval'][1]:.3g}]"
+             + ("; q is not identified (the whole axis)" if
+                tuple(body["q_interval"]) == (body["q_grid"][0], body["q_grid"][-1]) else "")
+             + ("; μ0 is not identified (the whole axis)" if
+                tuple(body["mu0_interval"]) == (body["mu0_grid"][0], body["mu0_grid"][-1])
+                else ""))
     if verify:
         with _progress(as_json) as progress:
             v = verify_optimum(result_dir, body, progress)

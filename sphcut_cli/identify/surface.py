@@ -58,6 +58,24 @@ class Optimum:
     sample_err_F: float
     interpolation: str
     warnings: list = field(default_factory=list)
+    # what the forces' scatter leaves undecided: the query points whose δF̂ is within noise_err_F
+    # of the minimum span these ranges (the whole grid axis: that constant is not identified)
+    noise_err_F: float = 0.0
+    mu0_interval: tuple = ()
+    q_interval: tuple = ()
+
+
+def force_scatter(mu0, q, F, valid):
+    """RMS residual of a least-squares quadratic in (μ0, q) through the grid forces F: their
+    scatter about a smooth trend (same units as F); None with no more points than terms."""
+    M, Q = np.meshgrid(mu0, q, indexing="ij")
+    m, qq, f = M[valid], Q[valid], F[valid]
+    X = np.column_stack([np.ones_like(m), m, qq, m * m, m * qq, qq * qq])
+    if len(f) <= X.shape[1]:
+        return None
+    coef, *_ = np.linalg.lstsq(X, f, rcond=None)
+    r = f - X @ coef
+    return float(np.sqrt(r @ r / (len(f) - X.shape[1])))
 
 
 def fit_surface(mu0, q, Fc, Ft, Fc_exp, Ft_exp, valid=None, query_points=QUERY_POINTS):
@@ -95,6 +113,17 @@ def fit_surface(mu0, q, Fc, Ft, Fc_exp, Ft_exp, valid=None, query_points=QUERY_P
     dfc, dft, _ = relative_errors(fc, ft, Fc_exp, Ft_exp)
     masked = np.where(valid, err, np.inf)
     si, sj = np.unravel_index(np.argmin(masked), masked.shape)
+    sc, st = force_scatter(mu0, q, Fc, valid), force_scatter(mu0, q, Ft, valid)
+    noise, m_int, q_int = 0.0, (), ()
+    if sc is None or st is None:
+        warnings.append("too few grid points (≤ 6) to estimate the force scatter: no "
+                        "identified intervals")
+    else:
+        noise = float(np.hypot(sc / Fc_exp, st / Ft_exp))   # δF̂ of one run, from the scatter
+        near = grid <= grid[i, j] + noise
+        m_int = (float(mq[near.any(axis=1)].min()), float(mq[near.any(axis=1)].max()))
+        q_int = (float(qq[near.any(axis=0)].min()), float(qq[near.any(axis=0)].max()))
     return Optimum(float(best[0]), float(best[1]), surface(best[0], best[1]), float(dfc),
                    float(dft), fc, ft, float(mq[i]), float(qq[j]), float(grid[i, j]),
-                   float(mu0[si]), float(q[sj]), float(err[si, sj]), kind, warnings), surface
+                   float(mu0[si]), float(q[sj]), float(err[si, sj]), kind, warnings,
+                   noise, m_int, q_int), surface

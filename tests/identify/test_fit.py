@@ -122,3 +122,45 @@ def test_fit_of_points_on_one_line_is_a_one_line_error(tmp_path):
     write_sweep(tmp_path, Fc, Ft, skip=set(range(5, 25)))
     with pytest.raises(FitError, match="share one μ0 or one q"):
         fit_directory(tmp_path)
+
+
+def _linear_forces(mu0, q, c, t, sigma, seed=3):
+    """Fc = c·(1, μ0, q), Ft = t·(1, μ0, q), plus Gaussian scatter σ [N/mm] (a fixed seed)."""
+    M, QQ = np.meshgrid(mu0, q, indexing="ij")
+    rng = np.random.default_rng(seed)
+    Fc = c[0] + c[1] * M + c[2] * QQ + rng.normal(0, sigma, M.shape)
+    Ft = t[0] + t[1] * M + t[2] * QQ + rng.normal(0, sigma, M.shape)
+    return Fc, Ft
+
+
+@pytest.mark.parametrize("sigma", [0.5, 2.0])
+def test_force_scatter_estimate_recovers_the_planted_noise(sigma):
+    from sphcut_cli.identify.surface import force_scatter
+    fine = np.linspace(0.1, 1.4, 8), np.linspace(0.5, 6.5, 8)
+    Fc, _ = _linear_forces(*fine, (150, 20, 2), (40, 40, 5), sigma)
+    est = force_scatter(*fine, Fc, np.ones(Fc.shape, bool))
+    assert 0.6 * sigma < est < 1.4 * sigma    # 64 points, 6 fitted terms: ±30 % by χ²
+
+
+def test_two_independent_forces_pin_both_constants_in_narrow_intervals():
+    c, t, truth = (150, 60, -6), (40, 30, 8), (0.62, 2.7)
+    Fc, Ft = _linear_forces(MU0, Q, c, t, 0.3)
+    fc, ft = (c[0] + c[1] * truth[0] + c[2] * truth[1], t[0] + t[1] * truth[0] + t[2] * truth[1])
+    opt, _ = fit_surface(MU0, Q, Fc, Ft, fc, ft)
+    assert opt.mu0_interval[0] <= truth[0] <= opt.mu0_interval[1]
+    assert opt.q_interval[0] <= truth[1] <= opt.q_interval[1]
+    # a quarter of each axis at most (measured: 14 %; the spline of a cone-shaped δF̂ through
+    # scattered samples does not reach zero, so the interval is wider than σ alone would make it)
+    assert np.ptp(opt.mu0_interval) < 0.25 * (MU0[-1] - MU0[0])
+    assert np.ptp(opt.q_interval) < 0.25 * (Q[-1] - Q[0])
+
+
+def test_one_informative_force_leaves_a_valley_the_intervals_show():
+    # Fc flat and noisy, Ft rising with μ0 and q alike: only 30 μ0 + 8 q is pinned
+    c, t, truth = (165, 0, 0), (40, 30, 8), (0.62, 2.7)
+    Fc, Ft = _linear_forces(MU0, Q, c, t, 3.0)
+    ft = t[0] + t[1] * truth[0] + t[2] * truth[1]
+    opt, _ = fit_surface(MU0, Q, Fc, Ft, 165.0, ft)
+    assert opt.mu0_interval[0] <= truth[0] <= opt.mu0_interval[1]
+    assert opt.q_interval[0] <= truth[1] <= opt.q_interval[1]
+    assert np.ptp(opt.q_interval) > 0.5 * (Q[-1] - Q[0])     # q is not identified

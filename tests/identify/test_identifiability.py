@@ -62,3 +62,13 @@ def test_mu0_is_recovered_within_0_05(forces):
     Fc_exp, Ft_exp, Fc, Ft = forces
     opt, _ = fit_surface(MU0, Q, Fc, Ft, Fc_exp, Ft_exp)
     assert opt.mu0 == pytest.approx(TRUTH[0], abs=0.05)
+
+
+def test_the_reported_intervals_hold_the_truth(forces):
+    # what the fit can promise at this resolution: the truth lies in the region of the surface
+    # within the forces' own scatter of the minimum, and the fit says how wide that region is
+    Fc_exp, Ft_exp, Fc, Ft = forces
+    opt, _ = fit_surface(MU0, Q, Fc, Ft, Fc_exp, Ft_exp)
+    print(f"μ0 in {opt.mu0_interval}, q in {opt.q_interval}, noise δF̂ {opt.noise_err_F:.3f}")
+    assert opt.mu0_interval[0] <= TRUTH[0] <= opt.mu0_interval[1]
+    assert opt.q_interval[0] <= TRUTH[1] <= opt.q_interval[1]
