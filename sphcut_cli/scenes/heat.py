@@ -22,10 +22,14 @@ def build(case):
                              plasticity=False, artificial_stress=False)
     fixed = FIXED_VELOCITY
     if case.scene == "heat_step":
-        x, y = square_lattice(-FACE_LAYERS * dx, ht.length_m, 0.0, ht.width_m, dx)
+        # the outermost held layer sits on the face x = 0, where the exact solution has T_s;
+        # held layers at x = −2dx, −dx, 0 (a cell-centred lattice would hold T_s at −dx/2 and
+        # shift the whole profile by half a spacing: a first-order error in dx)
+        x, y = square_lattice(-(FACE_LAYERS - 0.5) * dx, ht.length_m + 0.5 * dx, 0.0,
+                              ht.width_m, dx)
         mat = np.array([_thermal(ht.material)])
         material = np.zeros(len(x), dtype=np.int64)
-        face = x < 0
+        face = x < 0.5 * dx
         T = np.where(face, ht.face_temperature_K, ht.initial_temperature_K)
         flags = np.where(face, fixed | FIXED_TEMPERATURE, fixed).astype(np.int64)
         box = (-(FACE_LAYERS + 2) * dx, -2 * dx, ht.length_m + 2 * dx, ht.width_m + 2 * dx)

@@ -54,7 +54,7 @@ def test_total_heat_is_conserved_to_round_off_with_adiabatic_walls(tmp_path):
     assert np.abs(h["heat"]).max() < 1e-12 * total
 
 
-@pytest.mark.xfail(strict=True, reason="#3: L2 error 6.2 % at dx = 10 µm, 3.1 % at 5 µm (first "
+@pytest.mark.xfail(strict=True, reason="#3: L2 error 3.3 % at dx = 10 µm, 1.7 % at 5 µm (first "
                    "order in dx): heat enters through the fixed face too slowly")
 def test_step_face_erf_profile_within_1_percent(tmp_path):
     case, res, h, snaps = run(tmp_path, "heat_step")
