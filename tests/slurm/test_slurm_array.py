@@ -79,7 +79,7 @@ def cluster(tmp_path_factory):
         _wait("munged socket", sock.exists, 30)
         procs.append(subprocess.Popen([sbin("slurmctld"), "-D", "-i"], env=env,
                                       stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT))
-        procs.append(subprocess.Popen([sbin("slurmd"), "-D"], env=env,
+        procs.append(subprocess.Popen([sbin("slurmd"), "-D", "-N", host], env=env,
                                       stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT))
 
         def idle():
