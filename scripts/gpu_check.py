@@ -10,7 +10,6 @@ prints the table and writes gpu_check.json. Run:  python3 scripts/gpu_check.py -
 (`--smoke` runs the same code on tiny sizes, on any engine, for the test suite).
 """
 import argparse
-import copy
 import json
 import os
 import platform
@@ -24,11 +23,12 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from sphcut_cli.bench.agreement import advance_copies, relative_differences  # noqa: E402
 from sphcut_cli.bench.speed import step_throughput  # noqa: E402
 from sphcut_cli.case.load import load_case  # noqa: E402
 from sphcut_cli.results.h5 import read_result  # noqa: E402
 from sphcut_cli.scenes import build_scene  # noqa: E402
-from sphcut_cli.simulate import make_engine, run_case  # noqa: E402
+from sphcut_cli.simulate import run_case  # noqa: E402
 
 PAPER, QUICK = ROOT / "cases" / "ti6al4v.toml", ROOT / "cases" / "ti6al4v-quick.toml"
 # particles_over_height of the paper case → about 6 k, 11 k, 50 k and 150 k particles
@@ -63,20 +63,8 @@ def environment():
 
 def ten_step_difference(case, engine_b):
     scene = build_scene(case, [(0.5, 2.0), (1.2, 4.0)])
-    base = scene.state()
-    states = []
-    for name in ("cpu", engine_b):
-        st = copy.deepcopy(base)
-        eng = make_engine(name, scene.options)
-        eng.prepare(st)
-        for k in range(10):
-            eng.step(st, scene.dt, k * scene.dt)
-        states.append(eng.host(st))
-    a, b = states
-    ia, ib = a.by_id(), b.by_id()
-    x, y = a.s[:, ia], b.s[:, ib]
-    scale = np.maximum(np.abs(x).max(axis=1, keepdims=True), 1e-300)
-    return float((np.abs(x - y) / scale).max())
+    states = advance_copies(scene.state(), scene.options, scene.dt, 10, ("cpu", engine_b))
+    return relative_differences(states["cpu"], states[engine_b], fields=("s",))["s"]
 
 
 def agreement(engine_b, smoke):

@@ -3,7 +3,6 @@
 Exit status: 0 success · 1 a simulation failed · 2 bad input (one line naming file and key).
 """
 import json
-import os
 import sys
 import time
 from pathlib import Path
@@ -292,10 +291,8 @@ def bench(suite: str = typer.Option("quick", "--suite",
     body["command"] = (f"sphcut bench --suite {suite} --engine {engine} --out {out}"
                        f"{'' if peer else ' --no-peer'}")
     out.mkdir(parents=True, exist_ok=True)
-    path = out / "bench.json"
-    tmp = out / f".bench.json.{os.getpid()}.tmp"
-    tmp.write_text(json.dumps(body, indent=1, default=float))
-    os.replace(tmp, path)
+    from .results.atomic import write_text_atomic
+    path = write_text_atomic(out / "bench.json", json.dumps(body, indent=1, default=float))
     charts = all_charts(body, out)
     _say(f"bench {suite} in {body['total_s']:.0f} s → {path}, " + ", ".join(map(str, charts)))
     if as_json:

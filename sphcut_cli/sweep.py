@@ -22,6 +22,7 @@ from pathlib import Path
 import h5py
 
 from .case.load import case_to_toml
+from .results.atomic import remove_stale_temporaries, write_text_atomic
 from .results.h5 import case_hash
 
 MANIFEST = "manifest.json"
@@ -104,9 +105,7 @@ def write_manifest(out_dir, case, digest, points):
             "points": [{"index": p.index, "mu0": p.mu0, "q": p.q,
                         "file": p.file_name(case.name), "status": statuses.get(p.index)}
                        for p in points]}
-    tmp = path.with_name(f".{MANIFEST}.{socket.gethostname()}.{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(body, indent=1))
-    os.replace(tmp, path)
+    write_text_atomic(path, json.dumps(body, indent=1))
 
 
 def plan(case, out_dir, shard=None, retry_failed=False):
@@ -156,22 +155,6 @@ def point_locks(out_dir, case, points):
     finally:
         for f in files:
             f.close()
-
-
-def remove_stale_temporaries(out_dir):
-    """Delete the temporary files that processes of this host killed mid-write left behind."""
-    host = socket.gethostname()
-    for tmp in Path(out_dir).glob(".*.tmp"):
-        m = re.search(r"\.(\d+)\.tmp$", tmp.name)
-        if m is None or not tmp.name.endswith(f".{host}.{m.group(1)}.tmp"):
-            continue   # another host's, or not ours
-        pid = int(m.group(1))
-        try:
-            os.kill(pid, 0)
-        except ProcessLookupError:
-            tmp.unlink(missing_ok=True)
-        except PermissionError:
-            pass
 
 
 def run_sweep(case, out_dir, shard=None, batch=0, retry_failed=False, progress=None,

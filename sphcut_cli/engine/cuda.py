@@ -13,7 +13,7 @@ from ..physics.build import PhysicsOptions
 BLOCK = 128
 COPIED = ("s", "s0", "d", "aux", "cont", "iv", "mat", "num", "tool", "cases")
 REORDERED = ("s", "d", "cont", "iv")
-RETURNED = ("s", "d", "aux", "cont", "iv")   # what the stepper, health checks and output read
+RETURNED = ("s", "d", "aux", "cont", "iv")   # read by observe and the health checks; d for checkpoints
 
 
 def gpu_available():

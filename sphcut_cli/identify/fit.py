@@ -1,11 +1,11 @@
 """`sphcut fit DIR`: read a sweep's manifest and result files, take each point's steady forces,
 fit the spline error surface and write DIR/fit.json (atomically)."""
 import json
-import os
 from pathlib import Path
 
 import numpy as np
 
+from ..results.atomic import write_text_atomic
 from ..results.h5 import read_result
 from .steady import steady_forces
 from .surface import QUERY_POINTS, fit_surface, relative_errors
@@ -89,11 +89,7 @@ def fit_directory(result_dir, query_points=QUERY_POINTS):
 
 def write_fit(result_dir, body):
     """DIR/fit.json, atomically."""
-    out = Path(result_dir) / "fit.json"
-    tmp = out.with_name(f".fit.json.{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(body, indent=1))
-    os.replace(tmp, out)
-    return out
+    return write_text_atomic(Path(result_dir) / "fit.json", json.dumps(body, indent=1))
 
 
 def verify_optimum(result_dir, body, progress=None):

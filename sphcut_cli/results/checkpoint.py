@@ -9,11 +9,12 @@ the first step's sort; the contact history lives in the state (cont), so nothing
 import hashlib
 import json
 import os
-import socket
 import time
 from pathlib import Path
 
 import numpy as np
+
+from .atomic import temporary_name
 
 STATE_ARRAYS = ("s", "s0", "d", "aux", "cont", "iv")
 FORMAT = 1
@@ -47,7 +48,7 @@ class Checkpointer:
                     cases=cases, job=meta)
         body["meta"] = np.frombuffer(json.dumps(head).encode(), dtype=np.uint8)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = self.path.with_name(f"{self.path.name}.{socket.gethostname()}.{os.getpid()}.tmp")
+        tmp = temporary_name(self.path)
         with open(tmp, "wb") as f:
             np.savez(f, **body)
             f.flush()

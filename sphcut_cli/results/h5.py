@@ -5,13 +5,13 @@ Every dataset carries a `units` attribute. Written under a temporary name, then 
 """
 import hashlib
 import os
-import socket
 from pathlib import Path
 
 import h5py
 import numpy as np
 
 from .. import __version__
+from .atomic import temporary_name
 
 FIELD_UNITS = {"x": "m", "y": "m", "vx": "m/s", "vy": "m/s", "rho": "kg/m^3", "p": "Pa",
                "mises": "Pa", "eps_pl": "1", "T": "K", "body": "1", "id": "1"}
@@ -26,7 +26,7 @@ def write_result(path, attrs, history, history_units, snapshots):
     snapshots: list of (time_s, {field: array})."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{socket.gethostname()}.{os.getpid()}.tmp")
+    tmp = temporary_name(path)
     try:
         with h5py.File(tmp, "w") as f:
             for k, v in attrs.items():

@@ -1,9 +1,10 @@
 """XDMF (version 2) index beside a result file, so that ParaView opens the snapshots of
 /fields/<k>/ as a time series of particles (Polyvertex). Only references the HDF5 datasets."""
-import os
 from pathlib import Path
 
 import h5py
+
+from .atomic import write_text_atomic
 
 HEADER = ('<?xml version="1.0" ?>\n<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>\n'
           '<Xdmf Version="2.0">\n <Domain>\n'
@@ -46,7 +47,4 @@ def write_xdmf(h5_path):
                              f'\n    </Attribute>\n')
             parts.append("   </Grid>\n")
     parts.append(FOOTER)
-    tmp = out.with_name(f".{out.name}.{os.getpid()}.tmp")
-    tmp.write_text("".join(parts))
-    os.replace(tmp, out)
-    return out
+    return write_text_atomic(out, "".join(parts))

@@ -2,7 +2,6 @@
 NUMBA_DISABLE_JIT=1 (the simulator cannot pass its arrays to compiled @njit bodies): the CUDA
 engine's launches and the CPU engine advance copies of one tiny two-case cut in contact with the
 tool; prints the largest relative difference of every array, in particle-id order, as JSON."""
-import copy
 import json
 import sys
 from pathlib import Path
@@ -13,9 +12,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from numba import config  # noqa: E402
 
+from sphcut_cli.bench.agreement import advance_copies, relative_differences  # noqa: E402
 from sphcut_cli.case.load import load_case  # noqa: E402
-from sphcut_cli.engine.cpu import CpuEngine  # noqa: E402
-from sphcut_cli.engine.cuda import CudaEngine  # noqa: E402
 from sphcut_cli.physics.layout import TOOL_X0  # noqa: E402
 from sphcut_cli.scenes import build_scene  # noqa: E402
 
@@ -30,21 +28,10 @@ def main(case_file, n_steps):
     scene = build_scene(case, [(0.5, 2.0), (1.2, 4.0)])
     state = scene.state()
     state.tool[TOOL_X0] += 3.0 * scene.dx   # two lattice columns inside the tool from step 1
-    states = {}
-    for name, engine in (("cpu", CpuEngine(scene.options)), ("cuda", CudaEngine(scene.options))):
-        st = copy.deepcopy(state)
-        engine.prepare(st)
-        for k in range(n_steps):
-            engine.step(st, scene.dt, k * scene.dt)
-        states[name] = engine.host(st)
-    a, b = states["cpu"], states["cuda"]
-    ia, ib = a.by_id(), b.by_id()
+    states = advance_copies(state, scene.options, scene.dt, n_steps, ("cpu", "cuda"))
     report = {"n_particles": int(state.n), "n_cases": int(state.grid.n_cases),
-              "in_contact": int((np.abs(a.cont[0]) > 0).sum())}
-    for k in ("s", "d", "aux", "cont", "iv"):
-        x, y = getattr(a, k)[:, ia], getattr(b, k)[:, ib]
-        scale = np.maximum(np.abs(x).max(axis=1, keepdims=True), 1e-300)
-        report[k] = float((np.abs(x - y) / scale).max())
+              "in_contact": int((np.abs(states["cpu"].cont[0]) > 0).sum())}
+    report.update(relative_differences(states["cpu"], states["cuda"]))
     print(json.dumps(report))
 
 

@@ -2,8 +2,9 @@
 tensile instability without artificial stress detected by the health checks."""
 import pytest
 
+from sphcut_cli.bench.metrics import zero_crossings
 from sphcut_cli.scenes.plate import thin_plate_period
-from tests.validation.helpers import run, zero_crossings
+from tests.validation.helpers import run
 
 T_THEORY = 0.254  # s, validation.md §1 (plane strain, thin plate)
 
