@@ -20,22 +20,33 @@ def artificial_stress(sxx, sxy, syy, rho, eps):
     return R
 
 
-def correction(V, dxm, dym, gx, gy, mech):
-    """B_i = (Σ_j V_j (x_j − x_i) ⊗ ∇_i W_ij)⁻¹ per particle, the identity where det A < 0.1."""
-    A = np.zeros((len(V), 2, 2))
-    for a, d in enumerate((dxm, dym)):
-        for b, g in enumerate((gx, gy)):
-            A[:, a, b] = -(V[None, :] * d * g * mech).sum(1)
-    B = np.tile(np.eye(2), (len(V), 1, 1))
-    ok = np.linalg.det(A) >= 0.1
-    B[ok] = np.linalg.inv(A[ok])
-    return B
+def correction(V, dxm, dym, w, h, mech):
+    """Per particle the rows C (2 × 5) of M⁻¹, M = Σ_j V_j W_ij p pᵀ, with
+    p = (Δ/h, Δx²/2h², ΔxΔy/h², Δy²/2h²), Δ = x_j − x_i, and p per pair:
+    ∇f_i = Σ_j V_j (f_j − f_i) (W_ij/h) C_i p_ij.
+    Where M is ill-posed (fewer than six neighbours, Hadamard ratio of the quadratic block below
+    0.05, Schur complement below 0.01 det T) the linear block alone; zero where det T < 0.01."""
+    ex, ey = -dxm / h, -dym / h
+    p = np.stack([ex, ey, 0.5 * ex ** 2, ex * ey, 0.5 * ey ** 2], -1)
+    vw = V[None, :] * w * mech
+    Mfull = np.einsum("ij,ija,ijb->iab", vw, p, p)
+    C = np.zeros((len(V), 2, 5))
+    for i, M in enumerate(Mfull):
+        T, D = M[:2, :2], M[2:, 2:]
+        if np.linalg.det(T) < 0.01:
+            continue
+        quadratic = ((vw[i] > 0).sum() >= 6 and np.linalg.det(D) > 0.05 * np.prod(np.diag(D))
+                     and np.linalg.det(T - M[:2, 2:] @ np.linalg.solve(D, M[2:, :2]))
+                     > 0.01 * np.linalg.det(T))
+        C[i] = np.linalg.inv(M)[:2] if quadratic else np.hstack([np.linalg.inv(T),
+                                                                np.zeros((2, 3))])
+    return C, p
 
 
 def rates(p, num, correct=False):
     """p: dict of particle arrays (x, y, vx, vy, rho, m, T, sxx, sxy, syy, szz, K, G, rho0, k,
     cp, mech, case, fixed_v); num: dict (h, alpha, beta, eps, n, wdx, xsph); correct: the
-    kernel-gradient correction (L = L_raw B_i; stress of each side on its Bᵀ∇W).
+    kernel-gradient correction (the quadratic MLS gradient; stress of each side on its own).
     Returns dict of rates."""
     h = num["h"]
     pres = p["K"] * (p["rho"] / p["rho0"] - 1)
@@ -53,11 +64,15 @@ def rates(p, num, correct=False):
     mech = pair & p["mech"][:, None] & p["mech"][None, :]
     dvx = p["vx"][None, :] - p["vx"][:, None]
     dvy = p["vy"][None, :] - p["vy"][:, None]
-    L = [((V[None, :] * a * g) * mech).sum(1) for a in (dvx, dvy) for g in (gx, gy)]
     if correct:
-        B = correction(V, dxm, dym, gx, gy, mech)
-        Lm = np.array(L).T.reshape(n, 2, 2) @ B
-        L = [Lm[:, 0, 0], Lm[:, 0, 1], Lm[:, 1, 0], Lm[:, 1, 1]]
+        C, pp = correction(V, dxm, dym, w, h, mech)
+        gi = np.einsum("iak,ijk->ija", C, pp) * (w / h)[..., None]          # ĝ_ij
+        pm = pp * np.array([-1, -1, 1, 1, 1])                                  # p(x_i − x_j)
+        gj = -np.einsum("jak,ijk->ija", C, pm) * (w / h)[..., None]         # −ĝ_ji
+        ggx, ggy = gi[..., 0], gi[..., 1]
+    else:
+        ggx, ggy = gx, gy
+    L = [((V[None, :] * a * g) * mech).sum(1) for a in (dvx, dvy) for g in (ggx, ggy)]
     vr = -(dvx * dxm + dvy * dym)
     mu = h * vr / (r ** 2 + 0.01 * h * h)
     cbar, rbar = 0.5 * (c[:, None] + c[None, :]), 0.5 * (p["rho"][:, None] + p["rho"][None, :])
@@ -68,14 +83,14 @@ def rates(p, num, correct=False):
     R = artificial_stress(sig[:, 0, 0], sig[:, 0, 1], sig[:, 1, 1], p["rho"], num["eps"])
     f = (w / num["wdx"]) ** num["n"]
     ts = sig / p["rho"][:, None, None] ** 2
-    t = -Pi[..., None, None] * np.eye(2) + f[..., None, None] * (R[:, None] + R[None, :])
+    t = -Pi[..., None, None] * np.eye(2)
     g = np.stack([gx, gy], -1)
-    if correct:   # side i: t_i B_iᵀ g; side j: t_j B_jᵀ g
-        gi = np.einsum("iba,ijb->ija", B, g)
-        gj = np.einsum("jba,ijb->ija", B, g)
-        stress = np.einsum("iab,ijb->ija", ts, gi) + np.einsum("jab,ijb->ija", ts, gj)
+    if correct:   # side i: (t_i + f R_i) ĝ_ij; side j: −(t_j + f R_j) ĝ_ji
+        fR = f[..., None, None] * R[:, None]
+        stress = (np.einsum("ijab,ijb->ija", ts[:, None] + fR, gi)
+                  + np.einsum("ijab,ijb->ija", ts[None, :] + f[..., None, None] * R[None, :], gj))
     else:
-        t = t + ts[:, None] + ts[None, :]
+        t = t + ts[:, None] + ts[None, :] + f[..., None, None] * (R[:, None] + R[None, :])
         stress = 0.0
     a = np.einsum("ijab,ijb->ija", t, g) + stress
     ax = (p["m"][None, :] * a[..., 0] * mech).sum(1)

@@ -9,6 +9,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from .consistency import make_consistency
 from .contact import make_contact
 from .eos import make_eos
 from .heat import make_heat
@@ -46,8 +47,8 @@ def make_scalar_physics(precision="float64"):
      ns.radial_return) = make_plasticity(F, ns.deviator_norm)
     (ns.pair_conductivity, ns.pair_heat_flux, ns.mirror_temperature,
      ns.plastic_heating) = make_heat(F)
-    (ns.artificial_viscosity, ns.artificial_stress, ns.xsph_weight,
-     ns.correction_matrix) = make_stabilisers(F)
+    ns.artificial_viscosity, ns.artificial_stress, ns.xsph_weight = make_stabilisers(F)
+    ns.mls_gradient_rows = make_consistency(F)
     ns.tool_gap, ns.friction_coefficient, ns.penalty_force, ns.friction_force = make_contact(
         F, ns.homologous_temperature)
     return ns

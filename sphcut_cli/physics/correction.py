@@ -1,11 +1,12 @@
-"""moments_i: the kernel-gradient correction matrix of each particle (Randles & Libersky 1996),
-a neighbour loop of its own because the corrected momentum equation needs B of both partners."""
+"""moments_i: the corrected kernel gradient of each particle (physics.consistency), a neighbour
+loop of its own because the corrected momentum equation needs the rows of both partners."""
 import math
 
 from numba import njit
 
 from .layout import (
-    BXX, BXY, BYX, BYY, CELL, M, MAT, MAT_MECHANICAL, NUM_H, RHO, X, Y,
+    CELL, CXA, CXB, CXC, CXX, CXY, CYA, CYB, CYC, CYX, CYY, M, MAT, MAT_MECHANICAL, NUM_H, RHO,
+    X, Y,
 )
 from .stencil import stencil_row
 
@@ -13,16 +14,19 @@ from .stencil import stencil_row
 def make_moments_i(ph):
     F = ph.F
     zero, half, four = F(0.0), F(0.5), F(4.0)
-    kernel_derivative, correction_matrix = ph.kernel_derivative, ph.correction_matrix
+    kernel_value, mls_gradient_rows = ph.kernel_value, ph.mls_gradient_rows
 
     @njit(inline="always", cache=True)
     def moments_i(i, s, aux, iv, start, grid, mat, num):
-        """Randles & Libersky 1996: B_i = A_i⁻¹, A_i = Σ_j V_j (x_j − x_i) ⊗ ∇_i W_ij [-], into aux.
+        """Lancaster & Salkauskas 1981: M_i = Σ_j V_j W_ij p pᵀ and its gradient rows, into aux.
 
         s, aux, iv: particle arrays [field, particle]; start: cell starts; grid = (ncx, ncy,
-        cells per case); mat: material table; num: numerical constants.
+        cells per case); mat: material table; num: numerical constants. p as in
+        mls_gradient_rows [-]; only mechanical neighbours count.
         """
-        axx = axy = ayx = ayy = zero
+        txx = txy = tyy = bxa = bxb = bxc = bya = byb = byc = zero
+        daa = dab = dac = dbb = dbc = dcc = zero
+        n = 0
         if mat[iv[MAT, i], MAT_MECHANICAL] > half:
             h = F(num[NUM_H])
             r2max = four * h * h
@@ -31,21 +35,34 @@ def make_moments_i(ph):
             for ddy in range(-1, 2):
                 jb, je = stencil_row(c, ddy, grid, start)
                 for j in range(jb, je):
-                    dx = F(xi - s[X, j])
-                    dy = F(yi - s[Y, j])
-                    r2 = dx * dx + dy * dy
+                    # (x_j − x_i)/h, the fit's own origin and scale
+                    px = F(s[X, j] - xi) / h
+                    py = F(s[Y, j] - yi) / h
+                    r2 = (px * px + py * py) * h * h
                     if r2 >= r2max or j == i or mat[iv[MAT, j], MAT_MECHANICAL] < half:
                         continue
-                    r = math.sqrt(r2)
-                    vdw = F(s[M, j]) / F(s[RHO, j]) * kernel_derivative(r, h) / r
-                    axx -= vdw * dx * dx
-                    axy -= vdw * dx * dy
-                    ayx -= vdw * dy * dx
-                    ayy -= vdw * dy * dy
-        bxx, bxy, byx, byy = correction_matrix(axx, axy, ayx, ayy)
-        aux[BXX, i] = bxx
-        aux[BXY, i] = bxy
-        aux[BYX, i] = byx
-        aux[BYY, i] = byy
+                    n += 1
+                    vw = F(s[M, j]) / F(s[RHO, j]) * kernel_value(math.sqrt(r2), h)
+                    pa, pb, pc = half * px * px, px * py, half * py * py
+                    txx += vw * px * px
+                    txy += vw * px * py
+                    tyy += vw * py * py
+                    bxa += vw * px * pa
+                    bxb += vw * px * pb
+                    bxc += vw * px * pc
+                    bya += vw * py * pa
+                    byb += vw * py * pb
+                    byc += vw * py * pc
+                    daa += vw * pa * pa
+                    dab += vw * pa * pb
+                    dac += vw * pa * pc
+                    dbb += vw * pb * pb
+                    dbc += vw * pb * pc
+                    dcc += vw * pc * pc
+        rows = mls_gradient_rows(n, txx, txy, tyy, bxa, bxb, bxc, bya, byb, byc,
+                                 daa, dab, dac, dbb, dbc, dcc)
+        aux[CXX, i], aux[CXY, i], aux[CYX, i], aux[CYY, i] = rows[0], rows[1], rows[2], rows[3]
+        aux[CXA, i], aux[CXB, i], aux[CXC, i] = rows[4], rows[5], rows[6]
+        aux[CYA, i], aux[CYB, i], aux[CYC, i] = rows[7], rows[8], rows[9]
 
     return moments_i

@@ -15,10 +15,12 @@ DX, DY, DVX, DVY, DRHO, DSXX, DSXY, DSYY, DSZZ, DT = range(10)
 N_RATES = 10
 
 # auxiliary per-particle values computed before the neighbour loop: pressure, sound speed,
-# artificial stress, nearest-neighbour distance, and the kernel-gradient correction matrix B
-# (the identity unless gradient_correction is on)
-P, C, RXX, RXY, RYY, MINDIST, BXX, BXY, BYX, BYY, TCOND = range(11)
-N_AUX = 11
+# artificial stress, nearest-neighbour distance, and the rows of the corrected kernel gradient
+# (physics.consistency; set only where gradient_correction is on): x row CXX, CXY (linear),
+# CXA, CXB, CXC (quadratic), y row likewise
+(P, C, RXX, RXY, RYY, MINDIST, CXX, CXY, CYX, CYY, CXA, CXB, CXC, CYA, CYB, CYC,
+ TCOND) = range(17)
+N_AUX = 17
 # TCOND: the temperature a particle shows to heat conduction (its own T; a mirror ghost's from
 # its mirror particle), set each step where the scene has mirror ghosts
 

@@ -9,7 +9,8 @@ import math
 from numba import njit
 
 from .layout import (
-    BXX, BXY, BYX, BYY, CELL, DRHO, DSXX, DSXY, DSYY, DSZZ, DT, DVX, DVY, DX, DY,
+    CELL, CXA, CXB, CXC, CXX, CXY, CYA, CYB, CYC, CYX, CYY, DRHO, DSXX, DSXY, DSYY, DSZZ, DT,
+    DVX, DVY, DX, DY,
     FIXED_VELOCITY, FLAGS, FNX, FNY, FTX, FTY, M, MAT, MAT_COND, MAT_CP, MAT_G, MAT_MECHANICAL,
     MINDIST, NUM_ALPHA, NUM_AS_N, NUM_BETA, NUM_H, NUM_W_DX, NUM_XSPH, P, RHO,
     RXX, RXY, RYY, C, SXX, SXY, SYY, SZZ, T, TCOND, VX, VY, X, Y,
@@ -55,8 +56,10 @@ def make_rates_i(ph, options):
         tyy_i = (F(s[SYY, i]) - p_i) * ri2
         rxx_i, rxy_i, ryy_i = F(aux[RXX, i]), F(aux[RXY, i]), F(aux[RYY, i])
         if CORRECT:
-            bxx_i, bxy_i = F(aux[BXX, i]), F(aux[BXY, i])
-            byx_i, byy_i = F(aux[BYX, i]), F(aux[BYY, i])
+            cxx_i, cxy_i = F(aux[CXX, i]), F(aux[CXY, i])
+            cyx_i, cyy_i = F(aux[CYX, i]), F(aux[CYY, i])
+            cxa_i, cxb_i, cxc_i = F(aux[CXA, i]), F(aux[CXB, i]), F(aux[CXC, i])
+            cya_i, cyb_i, cyc_i = F(aux[CYA, i]), F(aux[CYB, i]), F(aux[CYC, i])
         lxx = lxy = lyx = lyy = ax = ay = xsx = xsy = heat = zero
         mind2 = big
         c = iv[CELL, i]
@@ -82,50 +85,62 @@ def make_rates_i(ph, options):
                     Tj = F(aux[TCOND, j]) if GHOSTS else F(s[T, j])
                     heat += pair_heat_flux(k_ij, Ti, Tj, r2, dx * gx + dy * gy, vj, h)
                 if MECH and mech_i and mat[mj, MAT_MECHANICAL] > half:
+                    w = kernel_value(r, h)
+                    if CORRECT:
+                        # side i: ĝ_ij = (W/h) C_i p(Δ); side j: −ĝ_ji, where p(−Δ) flips
+                        # the linear part only (Bonet & Lok 1999: each side's stress on its own
+                        # gradient, the pair forces stay equal and opposite)
+                        wh = w / h
+                        px, py = -dx / h, -dy / h
+                        pa, pb, pc = half * px * px, px * py, half * py * py
+                        gix = wh * (cxx_i * px + cxy_i * py + cxa_i * pa + cxb_i * pb + cxc_i * pc)
+                        giy = wh * (cyx_i * px + cyy_i * py + cya_i * pa + cyb_i * pb + cyc_i * pc)
+                        gjx = wh * (F(aux[CXX, j]) * px + F(aux[CXY, j]) * py - F(aux[CXA, j]) * pa
+                                    - F(aux[CXB, j]) * pb - F(aux[CXC, j]) * pc)
+                        gjy = wh * (F(aux[CYX, j]) * px + F(aux[CYY, j]) * py - F(aux[CYA, j]) * pa
+                                    - F(aux[CYB, j]) * pb - F(aux[CYC, j]) * pc)
+                    else:
+                        gix, giy = gx, gy
                     dvx = F(s[VX, j] - vxi)
                     dvy = F(s[VY, j] - vyi)
-                    lxx += vj * dvx * gx
-                    lxy += vj * dvx * gy
-                    lyx += vj * dvy * gx
-                    lyy += vj * dvy * gy
+                    lxx += vj * dvx * gix
+                    lxy += vj * dvx * giy
+                    lyx += vj * dvy * gix
+                    lyy += vj * dvy * giy
                     pij = artificial_viscosity(-(dvx * dx + dvy * dy), r2, h, c_i, F(aux[C, j]),
                                                rhoi, rhoj, alpha, beta)
-                    w = kernel_value(r, h)
                     rj2 = one / (rhoj * rhoj)
                     pj = F(aux[P, j])
                     txx_j = (F(s[SXX, j]) - pj) * rj2
                     txy_j = F(s[SXY, j]) * rj2
                     tyy_j = (F(s[SYY, j]) - pj) * rj2
+                    fn = (w / w_dx) ** as_n if AS else zero
                     if CORRECT:
-                        # Bonet & Lok 1999: each side's stress on its own corrected gradient
-                        # Bᵀ∇W; the pair forces stay equal and opposite
-                        gix = bxx_i * gx + byx_i * gy
-                        giy = bxy_i * gx + byy_i * gy
-                        gjx = F(aux[BXX, j]) * gx + F(aux[BYX, j]) * gy
-                        gjy = F(aux[BXY, j]) * gx + F(aux[BYY, j]) * gy
-                        ax += mass_j * (txx_i * gix + txy_i * giy + txx_j * gjx + txy_j * gjy)
-                        ay += mass_j * (txy_i * gix + tyy_i * giy + txy_j * gjx + tyy_j * gjy)
+                        # the artificial stress, a stress, on each side's own gradient too
+                        uxx_i = txx_i + fn * rxx_i
+                        uxy_i = txy_i + fn * rxy_i
+                        uyy_i = tyy_i + fn * ryy_i
+                        uxx_j = txx_j + fn * F(aux[RXX, j])
+                        uxy_j = txy_j + fn * F(aux[RXY, j])
+                        uyy_j = tyy_j + fn * F(aux[RYY, j])
+                        ax += mass_j * (uxx_i * gix + uxy_i * giy + uxx_j * gjx + uxy_j * gjy)
+                        ay += mass_j * (uxy_i * gix + uyy_i * giy + uxy_j * gjx + uyy_j * gjy)
                         txx = tyy = -pij
                         txy = zero
                     else:
                         txx = txx_i + txx_j - pij
                         txy = txy_i + txy_j
                         tyy = tyy_i + tyy_j - pij
-                    if AS:
-                        fn = (w / w_dx) ** as_n
-                        txx += fn * (rxx_i + F(aux[RXX, j]))
-                        txy += fn * (rxy_i + F(aux[RXY, j]))
-                        tyy += fn * (ryy_i + F(aux[RYY, j]))
+                        if AS:
+                            txx += fn * (rxx_i + F(aux[RXX, j]))
+                            txy += fn * (rxy_i + F(aux[RXY, j]))
+                            tyy += fn * (ryy_i + F(aux[RYY, j]))
                     ax += mass_j * (txx * gx + txy * gy)
                     ay += mass_j * (txy * gx + tyy * gy)
                     xw = xsph_weight(mass_j, rhoi, rhoj, w, xsph)
                     xsx += xw * dvx
                     xsy += xw * dvy
         aux[MINDIST, i] = math.sqrt(mind2)
-        if CORRECT:
-            # L = L_raw B_i: exact for a linear velocity field, also at a free surface
-            lxx, lxy = lxx * bxx_i + lxy * byx_i, lxx * bxy_i + lxy * byy_i
-            lyx, lyy = lyx * bxx_i + lyy * byx_i, lyx * bxy_i + lyy * byy_i
         flags = iv[FLAGS, i]
         if flags & FIXED_VELOCITY:
             d[DX, i] = zero

@@ -5,7 +5,7 @@ from numba import njit
 
 
 def make_stabilisers(F):
-    zero, one, half, two, c001, min_det = F(0.0), F(1.0), F(0.5), F(2.0), F(0.01), F(0.1)
+    zero, half, two, c001 = F(0.0), F(0.5), F(2.0), F(0.01)
 
     @njit(inline="always", cache=True)
     def artificial_viscosity(vr, r2, h, c_i, c_j, rho_i, rho_j, alpha, beta):
@@ -42,16 +42,4 @@ def make_stabilisers(F):
         """
         return eps * m_j * W / (half * (rho_i + rho_j))
 
-    @njit(inline="always", cache=True)
-    def correction_matrix(axx, axy, ayx, ayy):
-        """Randles & Libersky 1996: B = A⁻¹, A = Σ V_j (x_j − x_i) ⊗ ∇W_ij [-].
-
-        a = moment matrix [-] (I in a full support). B makes gradients exact for linear fields,
-        also at free surfaces; B = I where A is near singular (det < 0.1, an isolated particle).
-        """
-        det = axx * ayy - axy * ayx
-        if det < min_det:
-            return one, zero, zero, one
-        return ayy / det, -axy / det, -ayx / det, axx / det
-
-    return artificial_viscosity, artificial_stress, xsph_weight, correction_matrix
+    return artificial_viscosity, artificial_stress, xsph_weight

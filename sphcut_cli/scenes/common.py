@@ -48,13 +48,13 @@ def numerics_row(numerics, dx):
 
 
 def mechanical_time_step(numerics, h, materials, v_max):
-    """dt = CFL h/(c0 + |v|max), c0 = √(K/ρ0) of the stiffest material [s]; halved with the
-    kernel-gradient correction, whose B stiffens the edge layers: its largest eigenvalue is 2 on
-    a flat free surface and 3.65 in a square corner, a signal speed up to √3.65 = 1.9 times c0
-    (the plate at CFL 0.5 blows up in 25 steps with the correction, and at 0.5/√2 in 188)."""
+    """dt = CFL h/(c0 + |v|max), c0 = √(K/ρ0) of the stiffest material [s]; a third of it with
+    the corrected kernel gradient, whose quadratic fit weighs an edge particle's neighbours up to
+    2.2 times (flat free surface) and 3 times (corner) as much as inside (the plate at CFL 0.5
+    blows up in 37 steps at half the step, and runs at CFL 0.5/2.86)."""
     c0 = max(math.sqrt(m[MAT_K] / m[MAT_RHO0]) for m in materials
              if m[MAT_MECHANICAL] > 0.5)
-    surface = 2.0 if numerics.gradient_correction else 1.0
+    surface = 3.0 if numerics.gradient_correction else 1.0
     return numerics.cfl * h / (surface * (c0 + v_max))
 
 

@@ -1,5 +1,7 @@
-"""The kernel-gradient correction (Randles & Libersky 1996; Bonet & Lok 1999): the velocity
-gradient is exact for a linear velocity field on every particle of a block, corners included, and
+"""The corrected kernel gradient (a moving-least-squares fit with a quadratic basis, Lancaster &
+Salkauskas 1981; Bonet & Lok 1999 for the momentum equation): the velocity gradient is exact for a
+linear velocity field on every particle of a block, corners included, and for a quadratic one on
+every particle with a well-posed fit, edges included (where a linear correction is off by O(dx));
 the corrected momentum equation still conserves linear momentum (equal and opposite pair forces)."""
 import numpy as np
 import pytest
@@ -8,7 +10,7 @@ from sphcut_cli.engine.state import Grid, State
 from sphcut_cli.physics.build import PhysicsOptions
 from sphcut_cli.physics.layout import (
     DRHO, DSXY, DVX, DVY, M, MAT_G, N_NUM, NUM_DX, NUM_H, NUM_MAXIT, NUM_RTOL, RHO, SXX, SXY,
-    SYY, SZZ, X, Y,
+    SYY, SZZ, VX, VY, X, Y,
 )
 from sphcut_cli.scenes.common import material_row
 from tests.engine.test_cpu_vs_naive import cpu_rates
@@ -49,6 +51,26 @@ def test_linear_velocity_gradient_is_exact_with_correction(seed, jitter):
     # 0.1 floor, where B falls back to the identity
     corner = (np.abs(st.s[X] - 4e-3) > 3.5e-3) & (np.abs(st.s[Y] - 4e-3) > 3.5e-3)
     assert exact.all() if jitter == 0 else (exact | corner).all() and (~exact).sum() <= 4
+
+
+@pytest.mark.parametrize("seed,jitter", [(1, 0.0), (2, 0.15)])
+def test_quadratic_velocity_gradient_is_exact_at_the_edges_too(seed, jitter):
+    # v = (a x² + b xy, c y² + d xy): ∂vx/∂x = 2a x + b y, ∂vy/∂y = 2c y + d x, ∂vx/∂y = b x,
+    # ∂vy/∂x = d y (the shape of a bent plate's strain, linear across its thickness)
+    st, _ = block(seed, jitter)
+    a, b, c, d = 40.0, -25.0, 30.0, 15.0
+    x, y = st.s[X] - 4e-3, st.s[Y] - 4e-3   # about the block's centre
+    st.s[VX], st.s[VY] = a * x * x + b * x * y, c * y * y + d * x * y
+    st = evaluate(st, correct=True)
+    x, y = st.s[X] - 4e-3, st.s[Y] - 4e-3   # in the engine's sorted order
+    div = (2 * a * x + b * y) + (2 * c * y + d * x)
+    shear = b * x + d * y
+    scale = np.abs(div).max()
+    drho_err = np.abs(st.d[DRHO] / -st.s[RHO] - div) / scale
+    dsxy_err = np.abs(st.d[DSXY] / st.mat[0, MAT_G] - shear) / scale
+    edge = (np.abs(x) > 3.5e-3) | (np.abs(y) > 3.5e-3)
+    assert edge.sum() == 32 and (drho_err < 1e-9).sum() >= st.n - 4
+    assert (dsxy_err < 1e-9).sum() >= st.n - 4
 
 
 def test_without_correction_the_free_surface_is_off():

@@ -1,10 +1,14 @@
-"""Oscillating plate (Gray, Monaghan & Swift 2001): period against the thin-plate theory, and the
-tensile instability without artificial stress detected by the health checks."""
+"""Oscillating plate (Gray, Monaghan & Swift 2001): period against the thin-plate theory and
+against a NumPy modal analysis of the discrete plate, and the tensile instability without
+artificial stress detected by the health checks."""
 import pytest
 
 from sphcut_cli.bench.metrics import zero_crossings
+from sphcut_cli.case.load import load_case
 from sphcut_cli.scenes.plate import thin_plate_period
+from tests.conftest import CASES
 from tests.validation.helpers import run
+from tests.validation.plate_modes import modal_period
 
 T_THEORY = 0.254  # s, validation.md §1 (plane strain, thin plate)
 
@@ -35,12 +39,35 @@ def period(tmp_path_factory):
 CLASSIC = "numerics.gradient_correction=false"
 
 
-@pytest.mark.xfail(strict=True, reason="#3: H/dx = 10 gives 0.280 s (+10 %) with the gradient "
-                   "correction, 0.303 s (+19 %) without; the rest is first order in dx (0.268 s "
-                   "at H/dx = 20, Richardson 0.257 s): the SPH plate bends as if about 0.6 dx "
-                   "thinner than its mass, a free-surface error of the particle discretisation; "
-                   "not the stabilisers (AV α = β 0.5–2: 0.2804–0.2799 s; artificial stress ε "
-                   "0.05–0.3: 0.290–0.274 s, best +8 %)")
+def plate_modal_period(per_thickness):
+    case = load_case(CASES / "validation" / "plate.toml", [])
+    p = case.plate
+    return modal_period(p.length_m, p.thickness_m, p.clamp_length_fraction * p.length_m,
+                        per_thickness, case.numerics.h_over_dx,
+                        p.material.youngs_modulus_GPa * 1e9, p.material.poisson_ratio,
+                        p.material.density_kg_m3)
+
+
+def test_small_vibrations_without_artificial_stress_keep_the_discrete_plates_period(period):
+    # the scheme's own linear period, the one it would have without a tensile instability: at
+    # V_f = 0.001 the instability has no time to grow (by V_f = 0.003 it has: +18 %); what the
+    # artificial stress adds at V_f = 0.01 is the rest of the period error
+    modal = plate_modal_period(10)
+    assert period("plate.end_time_s=0.17", "plate.tip_speed_fraction=0.001",
+                  "numerics.artificial_stress.epsilon=0.0") == pytest.approx(modal, rel=0.005)
+    # the discretisation's share falls with resolution, towards the theory (+1 % for shear and
+    # rotary inertia at H/L = 0.1, validation.md §1)
+    assert T_THEORY < plate_modal_period(20) < modal
+    assert plate_modal_period(20) - T_THEORY < 0.6 * (modal - T_THEORY)
+
+
+@pytest.mark.xfail(strict=True, reason="#3: H/dx = 10 gives 0.275 s (+8.3 %) with the quadratic "
+                   "gradient correction, 0.303 s (+19 %) without; the corrected scheme's linear "
+                   "operator gives 0.262 s (+3.1 %, the modal analysis, which the scheme matches "
+                   "at V_f = 0.001 without artificial stress), and the artificial stress that the "
+                   "tensile instability needs at V_f = 0.01 adds +5 % at any resolution (H/dx = "
+                   "20: 0.270 s, modal 0.258 s; ε 0.15 / 0.2 / 0.25 / 0.3: 0.313 / 0.280 / "
+                   "0.273 / 0.275 s)")
 def test_period_within_2_percent_at_H_over_dx_10(period):
     assert period("plate.end_time_s=0.17") == pytest.approx(T_THEORY, rel=0.02)
 

@@ -1,0 +1,58 @@
+"""The plate's first period as its discrete linear operator gives it: a modal analysis, in NumPy,
+of the corrected SPH plate at rest (K = Σ_i V_i B_iᵀ D B_i from the velocity gradient of the
+naive oracle's corrected gradient, lumped masses, the clamp's particles held). No artificial
+terms and no large deflection: the period the scheme would have if it had no tensile instability."""
+import math
+
+import numpy as np
+import scipy.sparse as sparse
+import scipy.sparse.linalg as splinalg
+from scipy.spatial import cKDTree
+
+from tests.naive import correction, kernel
+
+
+def lattice(length, thickness, clamp, dx):
+    nx, ny = int(round((length + clamp) / dx)), int(round(thickness / dx))
+    gx, gy = np.meshgrid(-clamp + (np.arange(nx) + 0.5) * dx,
+                         -0.5 * thickness + (np.arange(ny) + 0.5) * dx)
+    return gx.ravel(), gy.ravel()
+
+
+def modal_period(length, thickness, clamp, per_thickness, h_over_dx, E, nu, rho):
+    """First period [s] of the discrete plate; plane strain, S_zz kept (λ of 3D)."""
+    dx = thickness / per_thickness
+    h = h_over_dx * dx
+    x, y = lattice(length, thickness, clamp, dx)
+    n = x.size
+    V = np.full(n, dx * dx)
+    G = E / (2 * (1 + nu))
+    lam = E / (3 * (1 - 2 * nu)) - 2 * G / 3
+    D = np.array([[lam + 2 * G, lam, 0], [lam, lam + 2 * G, 0], [0, 0, G]])
+    tree = cKDTree(np.c_[x, y])
+    rows, cols, vals = [], [], []
+    for i in range(n):
+        js = np.array([j for j in tree.query_ball_point((x[i], y[i]), 2 * h * (1 - 1e-12))
+                       if j != i])
+        dxm, dym = (x[i] - x[js])[None, :], (y[i] - y[js])[None, :]
+        w = kernel(np.hypot(dxm, dym), h)[0]
+        C, p = correction(V[js], dxm, dym, w, h, np.ones_like(w, dtype=bool))
+        g = np.einsum("ak,jk->ja", C[0], p[0]) * (w[0] / h)[:, None]   # ĝ_ij
+        dofs = np.r_[2 * js, 2 * js + 1, 2 * i, 2 * i + 1]
+        B = np.zeros((3, dofs.size))   # (ε_xx, ε_yy, γ_xy) of particle i from the displacements
+        k = js.size
+        B[0, :k], B[1, k:2 * k] = V[js] * g[:, 0], V[js] * g[:, 1]
+        B[2, :k], B[2, k:2 * k] = V[js] * g[:, 1], V[js] * g[:, 0]
+        B[0, 2 * k], B[1, 2 * k + 1] = -B[0, :k].sum(), -B[1, k:2 * k].sum()
+        B[2, 2 * k], B[2, 2 * k + 1] = -B[2, :k].sum(), -B[2, k:2 * k].sum()
+        Ki = V[i] * B.T @ D @ B
+        rows.append(np.repeat(dofs, dofs.size))
+        cols.append(np.tile(dofs, dofs.size))
+        vals.append(Ki.ravel())
+    K = sparse.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                          shape=(2 * n, 2 * n)).tocsc()
+    free = np.repeat(x > 0, 2)
+    K = K[free][:, free]
+    mass = sparse.identity(K.shape[0]) * rho * dx * dx
+    omega2 = splinalg.eigsh(K, k=1, M=mass, sigma=0, which="LM")[0]
+    return 2 * math.pi / math.sqrt(omega2[0])
