@@ -223,6 +223,11 @@ class CutCase(CaseBase):
             raise ValueError("friction.heat_to_tool_fraction: must be 0 with tool.thermal = true "
                              "(the thermal tool takes its heat by conduction across the "
                              "interface; a share deposited into tool particles is not modelled)")
+        if self.numerics.gradient_correction:
+            # measured: the quick cut blows up at the tool's first contact (the energy check
+            # stops it at 3.86 µs, h = 1.5 and 1.3 dx alike); the correction is the plate's
+            raise ValueError("numerics.gradient_correction: not supported with the tool's "
+                             "contact (the corrected scheme goes unstable at first contact)")
         if cut.length_mm > (wp.length_mm - 2 * wp.height_mm) * (1 + 1e-9):   # round-off in mm
             raise ValueError(f"cut.length_mm: must leave twice the height uncut before the fixed "
                              f"far end (≤ {wp.length_mm - 2 * wp.height_mm:g}), got "

@@ -127,6 +127,12 @@ def test_mass_scaling_is_refused_where_the_answer_is_dynamic():
         load_case(CASES / "validation" / "plate.toml", ["numerics.mass_scaling=10.0"])
 
 
+def test_gradient_correction_is_refused_for_the_cut():
+    r = runner.invoke(app, ["run", str(DEFAULT), "--set", "numerics.gradient_correction=true"])
+    assert r.exit_code == 2 and len(r.stderr.strip().splitlines()) == 1
+    assert f"{DEFAULT}: numerics.gradient_correction: not supported" in r.stderr
+
+
 def test_heat_share_for_a_thermal_tool_is_refused():
     r = runner.invoke(app, ["run", str(DEFAULT), "--set", "tool.thermal=true",
                             "--set", "friction.heat_to_tool_fraction=0.3"])
