@@ -244,7 +244,8 @@ def fit(result_dir: Path = typer.Argument(..., help="Directory written by `sphcu
              f"{v[-1][1]:.3g} at q = {v[-1][0]:.3g} (all of it in fit.json: mu0_given_q)")
     if body["weighted_mu0"] is not None:
         (m0, m1), (q0, q1) = body["weighted_mu0_interval"], body["weighted_q_interval"]
-        _say(f"weighted fit (each force by its scatter, σFc = {body['sigma_Fc']:.2g}, "
+        _say(f"weighted fit ({body['weighted_model']}; each force by its scatter about it, "
+             f"σFc = {body['sigma_Fc']:.2g}, "
              f"σFt = {body['sigma_Ft']:.2g} N/mm): μ0 = {body['weighted_mu0']:.4g}, "
              f"q = {body['weighted_q']:.4g}, χ² = {body['chi2_min']:.2g}; 68 % region "
              f"μ0 in [{m0:.3g}, {m1:.3g}], q in [{q0:.3g}, {q1:.3g}]")

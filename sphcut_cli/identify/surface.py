@@ -8,8 +8,8 @@ then polished by a bounded continuous minimiser on the same surface; both are re
 surface's valley (the best μ0 at each query q).
 
 Beside it, the weighted fit: χ² = Σ_k ((F_k(μ0, q) − F_k,exp)/σ_k)² over k = Fc, Ft, with F_k the
-spline of the grid forces and σ_k² = (their scatter about a smooth trend)² + (the measurement's
-uncertainty)². Eq. (17) weighs the two relative errors alike; χ² weighs each force by its own
+grid forces' response surface (a least-squares cubic, quadratic on small grids: response.py) and
+σ_k² = (the runs' scatter about it)² + (the measurement's uncertainty)². Eq. (17) weighs the two relative errors alike; χ² weighs each force by its own
 scatter (Fc on a coarse lattice scatters between neighbouring runs about as much as it changes
 with μ0), and its region Δχ² ≤ 2.30 is the 68 % confidence region of two parameters.
 """
@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import CloughTocher2DInterpolator, RectBivariateSpline
 from scipy.optimize import minimize, minimize_scalar
+
+from .response import degree_for, response_surface
 
 QUERY_POINTS = 50
 
@@ -78,22 +80,17 @@ class Optimum:
     chi2_min: float = None
     weighted_mu0_interval: tuple = ()
     weighted_q_interval: tuple = ()
+    weighted_model: str = ""        # the force model of the weighted fit
     # the surface's valley: [q, μ0 minimising δF̂ at that q, δF̂ there] at each query q, what the
     # forces say of μ0 where q is known or poorly identified
     mu0_given_q: list = field(default_factory=list)
 
 
 def force_scatter(mu0, q, F, valid):
-    """RMS residual of a least-squares quadratic in (μ0, q) through the grid forces F: their
-    scatter about a smooth trend (same units as F); None with no more points than terms."""
-    M, Q = np.meshgrid(mu0, q, indexing="ij")
-    m, qq, f = M[valid], Q[valid], F[valid]
-    X = np.column_stack([np.ones_like(m), m, qq, m * m, m * qq, qq * qq])
-    if len(f) <= X.shape[1]:
-        return None
-    coef, *_ = np.linalg.lstsq(X, f, rcond=None)
-    r = f - X @ coef
-    return float(np.sqrt(r @ r / (len(f) - X.shape[1])))
+    """RMS residual of the grid forces F about their response surface: their scatter about a
+    smooth trend (same units as F); None where the grid is too small for one."""
+    degree = degree_for(mu0, q, valid)
+    return None if degree is None else response_surface(mu0, q, F, valid, degree)[1]
 
 
 DELTA_CHI2_68 = 2.30   # Δχ² of the 68 % region for two parameters
@@ -135,7 +132,7 @@ def _extent(mq, qq, inside):
 
 
 def weighted_fit(fc, ft, Fc_exp, Ft_exp, sigma_Fc, sigma_Ft, mq, qq):
-    """(μ0, q, χ²_min, μ0 interval, q interval) of χ² on the force interpolants fc, ft."""
+    """(μ0, q, χ²_min, μ0 interval, q interval) of χ² on the force models fc, ft."""
     def chi2(m, qv):
         return ((fc(m, qv) - Fc_exp) / sigma_Fc) ** 2 + ((ft(m, qv) - Ft_exp) / sigma_Ft) ** 2
     best, (i, j), grid = _minimise(chi2, mq, qq)
@@ -179,17 +176,22 @@ def fit_surface(mu0, q, Fc, Ft, Fc_exp, Ft_exp, valid=None, query_points=QUERY_P
     dfc, dft, _ = relative_errors(fc, ft, Fc_exp, Ft_exp)
     masked = np.where(valid, err, np.inf)
     si, sj = np.unravel_index(np.argmin(masked), masked.shape)
-    sc, st = force_scatter(mu0, q, Fc, valid), force_scatter(mu0, q, Ft, valid)
+    degree = degree_for(mu0, q, valid)
     noise, m_int, q_int, weighted, sigma = 0.0, (), (), (None, None, None, (), ()), (0.0, 0.0)
-    if sc is None or st is None:
-        warnings.append("too few grid points (≤ 6) to estimate the force scatter: no "
+    model = ""
+    if degree is None:
+        warnings.append("too few grid points to estimate the force scatter (a quadratic "
+                        "response surface needs 9, with 3 values of each constant): no "
                         "identified intervals and no weighted fit")
     else:
+        (rc, sc), (rt, st) = (response_surface(mu0, q, F, valid, degree) for F in (Fc, Ft))
+        model = (f"{'cubic' if degree == 3 else 'quadratic'} response surface, "
+                 f"{(degree + 1) * (degree + 2) // 2} terms from {valid.sum()} points")
         noise = float(np.hypot(sc / Fc_exp, st / Ft_exp))   # δF̂ of one run, from the scatter
         m_int, q_int = _extent(mq, qq, grid <= grid[i, j] + noise)
         sigma = (float(np.hypot(sc, uncertainty[0])), float(np.hypot(st, uncertainty[1])))
         if min(sigma) > 0:
-            weighted = weighted_fit(fc_of, ft_of, Fc_exp, Ft_exp, *sigma, mq, qq)
+            weighted = weighted_fit(rc, rt, Fc_exp, Ft_exp, *sigma, mq, qq)
             if weighted[2] > CHI2_95:
                 warnings.append(f"weighted fit: χ² = {weighted[2]:.3g} at its best point: no "
                                 f"(μ0, q) on the grid reproduces the measured forces within "
@@ -198,5 +200,5 @@ def fit_surface(mu0, q, Fc, Ft, Fc_exp, Ft_exp, valid=None, query_points=QUERY_P
     return Optimum(float(best[0]), float(best[1]), surface(best[0], best[1]), float(dfc),
                    float(dft), fc, ft, float(mq[i]), float(qq[j]), float(grid[i, j]),
                    float(mu0[si]), float(q[sj]), float(err[si, sj]), kind, warnings,
-                   noise, m_int, q_int, *sigma, *weighted,
+                   noise, m_int, q_int, *sigma, *weighted, model,
                    valley(surface, mq, qq, grid)), surface

@@ -220,3 +220,16 @@ def test_weighted_fit_warns_when_no_grid_point_reaches_the_measurement():
     assert any(w.startswith("weighted fit: χ²") for w in opt.warnings)
     fine, _ = fit_surface(MU0, Q, Fc, Ft, 180.0, 100.0)
     assert not any(w.startswith("weighted fit") for w in fine.warnings)
+
+
+def test_response_surface_holds_a_cubic_exactly_and_falls_back_on_small_grids():
+    from sphcut_cli.identify.response import degree_for, response_surface
+    M, QQ = np.meshgrid(MU0, Q, indexing="ij")
+    cubic = lambda m, q: 150 + 20 * m - 3 * q + 7 * m * m * q - 0.4 * m * q * q + 0.05 * q ** 3
+    valid = np.ones(M.shape, bool)
+    assert degree_for(MU0, Q, valid) == 3
+    f, sigma = response_surface(MU0, Q, cubic(M, QQ), valid, 3)
+    assert sigma < 1e-9 and f(0.81, 5.03) == pytest.approx(cubic(0.81, 5.03), rel=1e-12)
+    # 3 × 3: a quadratic (6 terms, 3 to spare); 2 × 5: nothing
+    assert degree_for(MU0[:3], Q[:3], np.ones((3, 3), bool)) == 2
+    assert degree_for(MU0[:2], Q, np.ones((2, 5), bool)) is None

@@ -11,8 +11,8 @@ What was found (session 4, development machine; five truths, 17 and 21 rows, thi
   free, the minimum slides along the curve.
 - |μ0 − truth| with q free, for truths (0.62, 2.7), (0.8, 4.6), (0.4, 1.8), (0.55, 5.0),
   (0.85, 1.5): the paper's surface 0.12, 0.09, 0.10, 0.22, 0.05 at 17 rows and 0.11, 0.01,
-  0.01, 0.06, 0.02 at 21 rows; the weighted fit 0.02, 0.06, 0.03, 0.02, 0.03 at 17 rows and
-  0.17, 0.03, 0.01, 0.20, 0.05 at 21 rows. Neither is reliably within 0.05.
+  0.01, 0.06, 0.02 at 21 rows; the weighted fit on force splines 0.02, 0.06, 0.03, 0.02, 0.03 at
+  17 rows and 0.17, 0.03, 0.01, 0.20, 0.05 at 21 rows. Neither is reliably within 0.05.
 - The reported regions held the truth's μ0 in all ten cases: the weighted 68 % region is about
   ±0.15 wide in μ0, and q spans most of its axis.
 - 13 rows is too coarse: Ft scatters by 1.6–4 N/mm there, and a cut three times longer did not
@@ -26,7 +26,13 @@ Session 5 (same five truths, grid and 17 rows), looking for what would pin the p
 - The thermal tool (the cases' default since session 5) gives the same picture over 0.2 mm of
   cut: paper's surface 0.13, 0.06, 0.10, 0.05, 0.01; weighted 0.01, 0.08, 0.06, 0.03, 0.03. This
   test pins the adiabatic tool, on which the numbers above were measured, and which is 45 %
-  cheaper in a cut this short."""
+  cheaper in a cut this short.
+
+Session 6: the weighted fit now matches least-squares cubic response surfaces of the forces
+(identify/response.py, 10 terms from the 16 points) instead of interpolating splines, which pass
+through each run's scatter. Same five truths, q free: |μ0 − truth| 0.001, 0.028, 0.014, 0.015,
+0.027 at 17 rows and 0.036, 0.056, 0.016, 0.008, 0.050 at 21 rows; the 68 % region held the
+truth in all ten, and q's region spans most of its axis in all ten (q is not identified)."""
 import numpy as np
 import pytest
 
@@ -96,13 +102,10 @@ def test_given_q_mu0_is_recovered_within_0_05(forces):
     assert err.x == pytest.approx(TRUTH[0], abs=0.05)
 
 
-@pytest.mark.xfail(strict=True, reason="#5: with q free the two forces pin a curve μ0(q), not a "
-                   "point: at 17 rows the paper's surface gives μ0 = 0.74 (the weighted fit 0.64, "
-                   "by luck of this truth: over five truths and two resolutions neither estimate "
-                   "is reliably within 0.05)")
 def test_mu0_is_recovered_within_0_05_with_q_free(fitted):
-    plain, synthetic = fitted
-    assert plain.mu0 == pytest.approx(TRUTH[0], abs=0.05)
+    # the weighted fit, on the forces' cubic response surfaces; the paper's surface (a spline of
+    # δF̂ through every run's scatter) lands elsewhere on the curve the two forces pin (0.74)
+    _, synthetic = fitted
     assert synthetic.weighted_mu0 == pytest.approx(TRUTH[0], abs=0.05)
 
 
