@@ -88,7 +88,8 @@ def cutting_plots(path, experiment=None):
 
 
 def fit_plot(body, out):
-    """The spline error surface δF̂(μ0, q) with the grid samples and the optimum (fit.json body)."""
+    """The spline error surface δF̂(μ0, q) with the grid samples and the optimum, and the weighted
+    fit's point and the extent of its 68 % region (fit.json body)."""
     import numpy as np
 
     from .identify.surface import interpolant
@@ -114,6 +115,13 @@ def fit_plot(body, out):
     if body.get("mu0_given_q"):
         v = np.array(body["mu0_given_q"])
         ax.plot(v[:, 0], v[:, 1], "w--", lw=1, label="valley: best μ0 at each q")
+    if body.get("weighted_mu0") is not None:
+        (m0, m1), (q0, q1) = body["weighted_mu0_interval"], body["weighted_q_interval"]
+        ax.add_patch(plt.Rectangle((q0, m0), q1 - q0, m1 - m0, fill=False, ec="orange",
+                                   ls=":", lw=1.2, label="weighted fit's 68 % region"))
+        ax.plot(body["weighted_q"], body["weighted_mu0"], "o", mfc="none", mec="orange", ms=9,
+                mew=2, label=f"weighted fit μ0 = {body['weighted_mu0']:.3g}, "
+                             f"q = {body['weighted_q']:.3g} (χ² = {body['chi2_min']:.2g})")
     ax.plot(body["q"], body["mu0"], "r*", ms=14,
             label=f"optimum μ0 = {body['mu0']:.3g}, q = {body['q']:.3g} "
                   f"(δF̂ = {100 * body['err_F']:.1f} %)")
