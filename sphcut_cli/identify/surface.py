@@ -9,9 +9,10 @@ surface's valley (the best μ0 at each query q).
 
 Beside it, the weighted fit: χ² = Σ_k ((F_k(μ0, q) − F_k,exp)/σ_k)² over k = Fc, Ft, with F_k the
 grid forces' response surface (a least-squares cubic, quadratic on small grids: response.py) and
-σ_k² = (the runs' scatter about it)² + (the measurement's uncertainty)². Eq. (17) weighs the two relative errors alike; χ² weighs each force by its own
-scatter (Fc on a coarse lattice scatters between neighbouring runs about as much as it changes
-with μ0), and its region Δχ² ≤ 2.30 is the 68 % confidence region of two parameters.
+σ_k² = (the runs' scatter about it)² + (the measurement's uncertainty)². Eq. (17) weighs the two
+relative errors alike; χ² weighs each force by its own scatter (Fc on a coarse lattice scatters
+between neighbouring runs about as much as it changes with μ0), and its region Δχ² ≤ 2.30 is the
+68 % confidence region of two parameters.
 """
 from dataclasses import dataclass, field
 
