@@ -52,6 +52,21 @@ def heat_check(n_steps):
     print(json.dumps(report))
 
 
+def plate_check(n_steps):
+    """The plate with its quadratic gradient correction (the moments kernel and the corrected
+    momentum equation), shortened to a few columns."""
+    assert config.ENABLE_CUDASIM and config.DISABLE_JIT
+    root = Path(__file__).resolve().parents[2]
+    case = load_case(root / "cases" / "validation" / "plate.toml",
+                     ["plate.length_m=0.04", "plate.particles_over_thickness=6"])
+    scene = build_scene(case, None)
+    state = scene.state()
+    states = advance_copies(state, scene.options, scene.dt, n_steps, ("cpu", "cuda"))
+    report = {"n_particles": int(state.n), "corrected": bool(scene.options.gradient_correction)}
+    report.update(relative_differences(states["cpu"], states["cuda"]))
+    print(json.dumps(report))
+
+
 def sort_check(seed=7):
     """The GPU cell sort (cells, scan, place, order) against the CPU's stable counting sort, with
     the particles of each cell handed to the order kernel shuffled (as atomics may leave them)."""
@@ -94,5 +109,7 @@ if __name__ == "__main__":
         sort_check()
     elif sys.argv[1] == "heat":
         heat_check(int(sys.argv[2]))
+    elif sys.argv[1] == "plate":
+        plate_check(int(sys.argv[2]))
     else:
         main(sys.argv[1], int(sys.argv[2]), *sys.argv[3:])

@@ -1,6 +1,7 @@
 """The CUDA engine on a machine without a GPU (numba-notes.md §3–4): numba-cuda is the NVIDIA
 package, every kernel types and compiles to PTX for sm_90, and in the simulator the kernels
-advance a tiny batched cut exactly as the CPU engine does."""
+advance a tiny batched cut, the corrected plate and the heat step exactly as the CPU engine
+does."""
 import json
 import os
 import subprocess
@@ -58,11 +59,17 @@ def _simulate(*args):
     return json.loads(r.stdout.strip().splitlines()[-1])
 
 
-@pytest.mark.parametrize("overrides", [(), ("numerics.gradient_correction=true",)])
-def test_simulated_cuda_engine_matches_the_cpu_engine_on_a_batched_cut_in_contact(overrides):
-    rep = _simulate(str(CASES / "ti6al4v-quick.toml"), "3", *overrides)
+def test_simulated_cuda_engine_matches_the_cpu_engine_on_a_batched_cut_in_contact():
+    rep = _simulate(str(CASES / "ti6al4v-quick.toml"), "3")
     # a tiny cut (the simulator is slow), with the thermal tool of the case
     assert rep["n_particles"] <= 400 and rep["n_cases"] == 2 and rep["in_contact"] > 0
+    for k in ("s", "d", "aux", "cont", "iv"):
+        assert rep[k] <= 1e-13, (k, rep[k])
+
+
+def test_simulated_cuda_engine_matches_the_cpu_engine_on_the_corrected_plate():
+    rep = _simulate("plate", "3")
+    assert rep["corrected"] and rep["n_particles"] <= 200
     for k in ("s", "d", "aux", "cont", "iv"):
         assert rep[k] <= 1e-13, (k, rep[k])
 
