@@ -57,8 +57,9 @@ def test_small_vibrations_without_artificial_stress_keep_the_discrete_plates_per
                   "numerics.artificial_stress.epsilon=0.0") == pytest.approx(modal, rel=0.005)
     # the discretisation's share falls with resolution, towards the theory (+1 % for shear and
     # rotary inertia at H/L = 0.1, validation.md §1)
-    assert T_THEORY < plate_modal_period(20) < modal
-    assert plate_modal_period(20) - T_THEORY < 0.6 * (modal - T_THEORY)
+    fine = plate_modal_period(20)
+    assert T_THEORY < fine < modal
+    assert fine - T_THEORY < 0.6 * (modal - T_THEORY)
 
 
 @pytest.mark.xfail(strict=True, reason="#3: H/dx = 10 gives 0.275 s (+8.3 %) with the quadratic "
