@@ -49,9 +49,9 @@ def numerics_row(numerics, dx):
 
 def mechanical_time_step(numerics, h, materials, v_max):
     """dt = CFL h/(c0 + |v|max), c0 = √(K/ρ0) of the stiffest material [s]; a third of it with
-    the corrected kernel gradient, whose quadratic fit weighs an edge particle's neighbours up to
-    2.2 times (flat free surface) and 3 times (corner) as much as inside (the plate at CFL 0.5
-    blows up in 37 steps at half the step, and runs at CFL 0.5/2.86)."""
+    the corrected kernel gradient, whose quadratic fit weighs the neighbours of a particle on a
+    flat free surface up to 2.2 times as much as inside (corners take the linear fit; the plate
+    at CFL 0.5 blows up in 37 steps at half the step, and runs at CFL 0.5/2.86)."""
     c0 = max(math.sqrt(m[MAT_K] / m[MAT_RHO0]) for m in materials
              if m[MAT_MECHANICAL] > 0.5)
     surface = 3.0 if numerics.gradient_correction else 1.0

@@ -37,34 +37,30 @@ def main(case_file, n_steps, *overrides):
 
 
 
-def heat_check(n_steps):
-    """The stepped face with its mirror ghosts (odd behind the face, even beyond the sides)."""
+def _validation_check(name, overrides, n_steps, report):
+    """A validation scene advanced by both engines; report(state, scene) → its own entries."""
     assert config.ENABLE_CUDASIM and config.DISABLE_JIT
-    from sphcut_cli.physics.layout import MIRROR
     root = Path(__file__).resolve().parents[2]
-    case = load_case(root / "cases" / "validation" / "heat_step.toml",
-                     ["heat.length_m=0.1e-3", "heat.width_m=0.04e-3"])
-    scene = build_scene(case, None)
+    scene = build_scene(load_case(root / "cases" / "validation" / f"{name}.toml", overrides), None)
     state = scene.state()
     states = advance_copies(state, scene.options, scene.dt, n_steps, ("cpu", "cuda"))
-    report = {"n_particles": int(state.n), "n_ghosts": int((state.iv[MIRROR] >= 0).sum())}
-    report.update(relative_differences(states["cpu"], states["cuda"]))
-    print(json.dumps(report))
+    out = {"n_particles": int(state.n), **report(state, scene)}
+    out.update(relative_differences(states["cpu"], states["cuda"]))
+    print(json.dumps(out))
+
+
+def heat_check(n_steps):
+    """The stepped face with its mirror ghosts (odd behind the face, even beyond the sides)."""
+    from sphcut_cli.physics.layout import MIRROR
+    _validation_check("heat_step", ["heat.length_m=0.1e-3", "heat.width_m=0.04e-3"], n_steps,
+                      lambda st, sc: {"n_ghosts": int((st.iv[MIRROR] >= 0).sum())})
 
 
 def plate_check(n_steps):
     """The plate with its quadratic gradient correction (the moments kernel and the corrected
     momentum equation), shortened to a few columns."""
-    assert config.ENABLE_CUDASIM and config.DISABLE_JIT
-    root = Path(__file__).resolve().parents[2]
-    case = load_case(root / "cases" / "validation" / "plate.toml",
-                     ["plate.length_m=0.04", "plate.particles_over_thickness=6"])
-    scene = build_scene(case, None)
-    state = scene.state()
-    states = advance_copies(state, scene.options, scene.dt, n_steps, ("cpu", "cuda"))
-    report = {"n_particles": int(state.n), "corrected": bool(scene.options.gradient_correction)}
-    report.update(relative_differences(states["cpu"], states["cuda"]))
-    print(json.dumps(report))
+    _validation_check("plate", ["plate.length_m=0.04", "plate.particles_over_thickness=6"],
+                      n_steps, lambda st, sc: {"corrected": bool(sc.options.gradient_correction)})
 
 
 def sort_check(seed=7):

@@ -9,21 +9,15 @@ import scipy.sparse as sparse
 import scipy.sparse.linalg as splinalg
 from scipy.spatial import cKDTree
 
+from sphcut_cli.scenes.common import square_lattice
 from tests.naive import correction, kernel
-
-
-def lattice(length, thickness, clamp, dx):
-    nx, ny = int(round((length + clamp) / dx)), int(round(thickness / dx))
-    gx, gy = np.meshgrid(-clamp + (np.arange(nx) + 0.5) * dx,
-                         -0.5 * thickness + (np.arange(ny) + 0.5) * dx)
-    return gx.ravel(), gy.ravel()
 
 
 def modal_period(length, thickness, clamp, per_thickness, h_over_dx, E, nu, rho):
     """First period [s] of the discrete plate; plane strain, S_zz kept (λ of 3D)."""
     dx = thickness / per_thickness
     h = h_over_dx * dx
-    x, y = lattice(length, thickness, clamp, dx)
+    x, y = square_lattice(-clamp, length, -0.5 * thickness, 0.5 * thickness, dx)   # the scene's
     n = x.size
     V = np.full(n, dx * dx)
     G = E / (2 * (1 + nu))
