@@ -82,6 +82,8 @@ def rates(p, num, correct=False):
     sig[:, 1, 0], sig[:, 1, 1] = p["sxy"], p["syy"] - pres
     R = artificial_stress(sig[:, 0, 0], sig[:, 0, 1], sig[:, 1, 1], p["rho"], num["eps"])
     f = (w / num["wdx"]) ** num["n"]
+    if num.get("shifted"):   # Gray's weight less its value at the rest spacing, never below 0
+        f = np.maximum(f - 1, 0)
     ts = sig / p["rho"][:, None, None] ** 2
     t = -Pi[..., None, None] * np.eye(2)
     g = np.stack([gx, gy], -1)

@@ -143,6 +143,9 @@ class ArtificialViscosity(Section):
 class ArtificialStress(Section):
     epsilon: NonNegative = 0.3
     exponent: Positive = 4.0
+    # "gray": the pair weight f^n, f = W(r)/W(dx); "shifted": max(f^n − 1, 0), which no pair at
+    # or beyond the rest spacing feels (no softening of a smooth tension; it needs a larger ε)
+    weight: Literal["gray", "shifted"] = "gray"
 
 
 class Numerics(Section):
@@ -257,6 +260,10 @@ class Plate(Section):
     clamp_length_fraction: Annotated[float, Field(gt=0, le=1)] = 0.25
     tip_speed_fraction: Annotated[float, Field(gt=0, le=0.2)] = 0.01
     end_time_s: Positive = 0.3
+    # the held rows within 2h of the clamp face move as odd images of the plate (physics.ghosts),
+    # so that the displacement vanishes on the face; false: they stay at rest, and the plate is
+    # held on its first held row, half a spacing behind the face
+    clamp_face_images: bool = True
     material: ElasticMaterial
 
 

@@ -18,6 +18,7 @@ def make_cpu_kernels(options: PhysicsOptions):
     ph = make_physics(options)
     predict_i, rates_i, correct_i, contact_i = ph.predict_i, ph.rates_i, ph.correct_i, ph.contact_i
     moments_i, ghost_i = ph.moments_i, ph.ghost_i
+    image_velocity_i, image_reaction_i = ph.image_velocity_i, ph.image_reaction_i
 
     @njit(**OPTS)
     def predict(s, s0, d, aux, iv, mat, num, dt):
@@ -33,6 +34,16 @@ def make_cpu_kernels(options: PhysicsOptions):
     def ghosts(s, aux, iv, where):
         for i in prange(s.shape[1]):
             ghost_i(i, s, aux, iv, where)
+
+    @njit(**OPTS)
+    def image_velocities(s, iv, where):
+        for i in prange(s.shape[1]):
+            image_velocity_i(i, s, iv, where)
+
+    @njit(**OPTS)
+    def image_reactions(s, d, aux, iv, where):
+        for i in prange(s.shape[1]):
+            image_reaction_i(i, s, d, aux, iv, where)
 
     @njit(**OPTS)
     def rates(s, aux, cont, iv, start, grid, mat, num, d):
@@ -66,7 +77,8 @@ def make_cpu_kernels(options: PhysicsOptions):
             out[2, i] = s[M, i] / s[RHO, i] * elastic_energy_density(
                 p, mat[m, MAT_K], s[SXX, i], s[SXY, i], s[SYY, i], s[SZZ, i], mat[m, MAT_G])
 
-    return predict, moments, ghosts, rates, correct, contact, derived
+    return (predict, moments, ghosts, image_velocities, image_reactions, rates, correct, contact,
+            derived)
 
 
 class CpuEngine:
@@ -76,8 +88,8 @@ class CpuEngine:
 
     def __init__(self, options: PhysicsOptions):
         self.options = options
-        (self.predict, self.moments, self.ghosts, self.rates, self.correct, self.contact,
-         self._derived) = make_cpu_kernels(options)
+        (self.predict, self.moments, self.ghosts, self.image_velocities, self.image_reactions,
+         self.rates, self.correct, self.contact, self._derived) = make_cpu_kernels(options)
 
     def prepare(self, state):
         n, g = state.n, state.grid
@@ -96,7 +108,7 @@ class CpuEngine:
             neighbours.reorder(cur, self.perm, buf)
             setattr(state, k, buf)
             self.spare[k] = cur
-        if self.options.mirror_ghosts:
+        if self.options.mirror_ghosts or self.options.image_ghosts:
             neighbours.index_by_id(state.iv, self.where)
 
     def step(self, state, dt, t=0.0):
@@ -108,8 +120,12 @@ class CpuEngine:
             self.moments(state.s, state.aux, state.iv, self.start, self.gi, state.mat, state.num)
         if self.options.mirror_ghosts:
             self.ghosts(state.s, state.aux, state.iv, self.where)
+        if self.options.image_ghosts:
+            self.image_velocities(state.s, state.iv, self.where)
         self.rates(state.s, state.aux, state.cont, state.iv, self.start, self.gi, state.mat,
                    state.num, state.d)
+        if self.options.image_ghosts:
+            self.image_reactions(state.s, state.d, state.aux, state.iv, self.where)
         self.correct(state.s, state.s0, state.d, state.iv, state.mat, state.num, dt)
         if self.options.contact:
             self.contact(state.s, state.cont, state.iv, state.mat, state.tool, state.cases,

@@ -75,11 +75,16 @@ class CudaEngine:
             D[name], S[name] = S[name], D[name]
         if self.options.gradient_correction:
             k.moments[nb, b](D["s"], D["aux"], D["iv"], self.start, self.gi, D["mat"], D["num"])
-        if self.options.mirror_ghosts:
+        if self.options.mirror_ghosts or self.options.image_ghosts:
             k.index_by_id[nb, b](D["iv"], self.where)
+        if self.options.mirror_ghosts:
             k.ghosts[nb, b](D["s"], D["aux"], D["iv"], self.where)
+        if self.options.image_ghosts:
+            k.image_velocities[nb, b](D["s"], D["iv"], self.where)
         k.rates[nb, b](D["s"], D["aux"], D["cont"], D["iv"], self.start, self.gi, D["mat"],
                        D["num"], D["d"])
+        if self.options.image_ghosts:
+            k.image_reactions[nb, b](D["s"], D["d"], D["aux"], D["iv"], self.where)
         k.correct_contact[nb, b](D["s"], D["s0"], D["d"], D["cont"], D["iv"], D["mat"], D["num"],
                                  D["tool"], D["cases"], float(t + dt), float(dt))
 

@@ -7,7 +7,9 @@ machine without a GPU (tests/engine/test_cuda_compile.py). Nothing here touches 
 One step is seven launches: cell ids with a histogram, a one-block scan, placement, a per-cell
 insertion sort (so the order inside a cell is the CPU's stable counting sort, run to run), then
 reorder + predictor, rates, corrector + contact; before the rates, moments where the
-kernel-gradient correction is on, and index_by_id + ghosts where the scene has mirror ghosts.
+kernel-gradient correction is on, index_by_id + ghosts where the scene has thermal mirror
+ghosts, index_by_id + image_velocities (and image_reactions after the rates) where it has a
+clamp held by images.
 """
 from types import SimpleNamespace
 
@@ -30,6 +32,7 @@ def kernel_functions(options: PhysicsOptions, scan_threads: int):
     ph = make_physics(options)
     predict_i, rates_i, correct_i, contact_i = ph.predict_i, ph.rates_i, ph.correct_i, ph.contact_i
     moments_i, ghost_i = ph.moments_i, ph.ghost_i
+    image_velocity_i, image_reaction_i = ph.image_velocity_i, ph.image_reaction_i
     CONTACT = options.contact
     NT = scan_threads
 
@@ -118,6 +121,16 @@ def kernel_functions(options: PhysicsOptions, scan_threads: int):
         if i < s.shape[1]:
             ghost_i(i, s, aux, iv, where)
 
+    def image_velocities(s, iv, where):
+        i = cuda.grid(1)
+        if i < s.shape[1]:
+            image_velocity_i(i, s, iv, where)
+
+    def image_reactions(s, d, aux, iv, where):
+        i = cuda.grid(1)
+        if i < s.shape[1]:
+            image_reaction_i(i, s, d, aux, iv, where)
+
     def rates(s, aux, cont, iv, start, grid, mat, num, d):
         i = cuda.grid(1)
         if i < s.shape[1]:
@@ -132,7 +145,8 @@ def kernel_functions(options: PhysicsOptions, scan_threads: int):
 
     return dict(cells=cells, scan=scan, place=place, order=order,
                 reorder_predict=reorder_predict, moments=moments, index_by_id=index_by_id,
-                ghosts=ghosts, rates=rates, correct_contact=correct_contact)
+                ghosts=ghosts, image_velocities=image_velocities,
+                image_reactions=image_reactions, rates=rates, correct_contact=correct_contact)
 
 
 SIGNATURES = dict(
@@ -144,6 +158,8 @@ SIGNATURES = dict(
     moments=(F2, F2, I2, I1, I1, F2, F1),
     index_by_id=(I2, I1),
     ghosts=(F2, F2, I2, I1),
+    image_velocities=(F2, I2, I1),
+    image_reactions=(F2, F2, F2, I2, I1),
     rates=(F2, F2, F2, I2, I1, I1, F2, F1, F2),
     correct_contact=(F2, F2, F2, F2, I2, F2, F1, F1, F2, F, F),
 )

@@ -33,6 +33,9 @@ class PhysicsOptions:
     gradient_correction: bool = False
     contact: bool = False          # a rigid analytic tool (cutting)
     mirror_ghosts: bool = False    # thermal ghosts that take their T from a mirror particle
+    image_ghosts: bool = False     # a clamp face held by odd images of the free particles
+    # the artificial stress's pair weight: Gray's f^n, or f^n less its value at the rest spacing
+    shifted_artificial_stress: bool = False
 
 
 @lru_cache(maxsize=None)
@@ -47,7 +50,8 @@ def make_scalar_physics(precision="float64"):
      ns.radial_return) = make_plasticity(F, ns.deviator_norm)
     (ns.pair_conductivity, ns.pair_heat_flux, ns.mirror_temperature,
      ns.plastic_heating) = make_heat(F)
-    ns.artificial_viscosity, ns.artificial_stress, ns.xsph_weight = make_stabilisers(F)
+    (ns.artificial_viscosity, ns.artificial_stress, ns.pair_weight, ns.shifted_pair_weight,
+     ns.xsph_weight) = make_stabilisers(F)
     ns.mls_gradient_rows = make_consistency(F)
     ns.tool_gap, ns.friction_coefficient, ns.penalty_force, ns.friction_force = make_contact(
         F, ns.homologous_temperature)
@@ -56,14 +60,14 @@ def make_scalar_physics(precision="float64"):
 
 @lru_cache(maxsize=None)
 def make_physics(options: PhysicsOptions):
-    """Scalar physics plus the per-particle bodies (moments_i, ghost_i, rates_i, predict_i,
-    correct_i, contact_i).
+    """Scalar physics plus the per-particle bodies (moments_i, ghost_i, image_velocity_i,
+    image_reaction_i, rates_i, predict_i, correct_i, contact_i).
 
     options.precision is the precision of the pair arithmetic in rates_i only; the integration,
     the return mapping and the contact (accumulated state) are float64 always (numba-notes §6).
     """
     from .correction import make_moments_i
-    from .ghosts import make_ghost_i
+    from .ghosts import make_ghost_i, make_image_i
     from .rates import make_rates_i
     from .tool_contact import make_contact_i
     from .update import make_update_i
@@ -73,6 +77,7 @@ def make_physics(options: PhysicsOptions):
     ns.rates_i = make_rates_i(make_scalar_physics(options.precision), options)
     ns.moments_i = make_moments_i(make_scalar_physics(options.precision))
     ns.ghost_i = make_ghost_i(ns)
+    ns.image_velocity_i, ns.image_reaction_i = make_image_i(ns)
     ns.predict_i, ns.correct_i = make_update_i(ns, options)
     ns.contact_i = make_contact_i(ns)
     return ns

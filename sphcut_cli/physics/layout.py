@@ -19,10 +19,12 @@ N_RATES = 10
 # (physics.consistency; set only where gradient_correction is on): x row CXX, CXY (linear),
 # CXA, CXB, CXC (quadratic), y row likewise
 (P, C, RXX, RXY, RYY, MINDIST, CXX, CXY, CYX, CYY, CXA, CXB, CXC, CYA, CYB, CYC,
- TCOND) = range(17)
-N_AUX = 17
+ TCOND, GAX, GAY) = range(19)
+N_AUX = 19
 # TCOND: the temperature a particle shows to heat conduction (its own T; a mirror ghost's from
 # its mirror particle), set each step where the scene has mirror ghosts
+# GAX, GAY: the acceleration the plate's pairs give a clamp's image ghost, which its partner
+# takes over (physics.ghosts, image_reaction_i) [m/s²]
 
 # contact, per workpiece particle: normal and friction force on it [N/m] (the friction force is
 # also the elastic–plastic history), and running sums kept per particle so that no step needs a
@@ -31,7 +33,8 @@ N_AUX = 17
 FNX, FNY, FTX, FTY, IMPX, IMPY, WFR, QTOOL, DEPTH = range(9)
 N_CONTACT = 9
 
-# integer columns: iv[field, i]; MIRROR: id of the particle a mirror ghost reflects (−1: none)
+# integer columns: iv[field, i]; MIRROR: id of the particle a mirror ghost reflects (−1: none),
+# or, for an IMAGE_PARTNER, the id of its image ghost
 CASE, MAT, FLAGS, PID, CELL, STATUS, MIRROR = range(7)
 N_INT = 7
 
@@ -40,6 +43,10 @@ FIXED_VELOCITY = 1
 FIXED_TEMPERATURE = 2
 TOOL = 4  # thermal-only particle moved rigidly with the tool
 MIRROR_ODD = 8  # a ghost beyond a fixed-temperature face: T = 2 T_s − T_mirror (else T_mirror)
+# a clamp's image ghost: held, without stress, moving as the odd image of its partner (MIRROR),
+# a free particle flagged IMAGE_PARTNER whose MIRROR is the ghost
+IMAGE_GHOST = 16
+IMAGE_PARTNER = 32
 
 # rigid analytic tool: tool[field] — geometry (physics.contact.tool_geometry, tip at the origin),
 # tip position at t = 0 [m], speed along +x [m/s], penalty α_c, friction heat fraction η and the

@@ -11,7 +11,8 @@ from numba import njit
 from .layout import (
     CELL, CXA, CXB, CXC, CXX, CXY, CYA, CYB, CYC, CYX, CYY, DRHO, DSXX, DSXY, DSYY, DSZZ, DT,
     DVX, DVY, DX, DY,
-    FIXED_VELOCITY, FLAGS, FNX, FNY, FTX, FTY, M, MAT, MAT_COND, MAT_CP, MAT_G, MAT_MECHANICAL,
+    FIXED_VELOCITY, FLAGS, FNX, FNY, FTX, FTY, GAX, GAY, IMAGE_GHOST, M, MAT, MAT_COND, MAT_CP,
+    MAT_G, MAT_MECHANICAL,
     MINDIST, NUM_ALPHA, NUM_AS_N, NUM_BETA, NUM_H, NUM_W_DX, NUM_XSPH, P, RHO,
     RXX, RXY, RYY, C, SXX, SXY, SYY, SZZ, T, TCOND, VX, VY, X, Y,
 )
@@ -24,11 +25,13 @@ def make_rates_i(ph, options):
     big = F(1e30)
     kernel_value, kernel_derivative = ph.kernel_value, ph.kernel_derivative
     artificial_viscosity, xsph_weight = ph.artificial_viscosity, ph.xsph_weight
+    as_weight = ph.shifted_pair_weight if options.shifted_artificial_stress else ph.pair_weight
     pair_conductivity, pair_heat_flux = ph.pair_conductivity, ph.pair_heat_flux
     jaumann_rate = ph.jaumann_rate
     CORRECT = options.gradient_correction
     MECH, COND, AS = options.mechanics, options.conduction, options.artificial_stress
     GHOSTS = options.mirror_ghosts   # conduction reads aux[TCOND] (set by ghost_i), else s[T]
+    IMAGES = options.image_ghosts    # a clamp held by images: its particles carry no stress
 
     @njit(inline="always", cache=True)
     def rates_i(i, s, aux, cont, iv, start, grid, mat, num, d):
@@ -114,7 +117,7 @@ def make_rates_i(ph, options):
                     txx_j = (F(s[SXX, j]) - pj) * rj2
                     txy_j = F(s[SXY, j]) * rj2
                     tyy_j = (F(s[SYY, j]) - pj) * rj2
-                    fn = (w / w_dx) ** as_n if AS else zero
+                    fn = as_weight(w, w_dx, as_n) if AS else zero
                     if CORRECT:
                         # the artificial stress, a stress, on each side's own gradient too
                         uxx_i = txx_i + fn * rxx_i
@@ -142,6 +145,9 @@ def make_rates_i(ph, options):
                     xsy += xw * dvy
         aux[MINDIST, i] = math.sqrt(mind2)
         flags = iv[FLAGS, i]
+        if flags & IMAGE_GHOST:   # its partner takes this over (ghosts.image_reaction_i)
+            aux[GAX, i] = ax
+            aux[GAY, i] = ay
         if flags & FIXED_VELOCITY:
             d[DX, i] = zero
             d[DY, i] = zero
@@ -153,8 +159,9 @@ def make_rates_i(ph, options):
             d[DY, i] = vyi + xsy
             d[DVX, i] = ax + (cont[FNX, i] + cont[FTX, i]) / mass_i
             d[DVY, i] = ay + (cont[FNY, i] + cont[FTY, i]) / mass_i
-        d[DRHO, i] = -rhoi * (lxx + lyy)
-        if MECH and mech_i:
+        rigid = IMAGES and (flags & FIXED_VELOCITY) != 0   # the clamp: no strain energy
+        d[DRHO, i] = zero if rigid else -rhoi * (lxx + lyy)
+        if MECH and mech_i and not rigid:
             dsxx, dsxy, dsyy, dszz = jaumann_rate(mat[mi, MAT_G], lxx, lxy, lyx, lyy,
                                                   s[SXX, i], s[SXY, i], s[SYY, i], s[SZZ, i])
         else:

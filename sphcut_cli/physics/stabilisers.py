@@ -1,11 +1,12 @@
-"""Artificial viscosity (Monaghan), artificial stress (Gray, Monaghan & Swift 2001), XSPH."""
+"""Artificial viscosity (Monaghan), artificial stress (Gray, Monaghan & Swift 2001) and its pair
+weights, XSPH."""
 import math
 
 from numba import njit
 
 
 def make_stabilisers(F):
-    zero, half, two, c001 = F(0.0), F(0.5), F(2.0), F(0.01)
+    zero, half, one, two, c001 = F(0.0), F(0.5), F(1.0), F(2.0), F(0.01)
 
     @njit(inline="always", cache=True)
     def artificial_viscosity(vr, r2, h, c_i, c_j, rho_i, rho_j, alpha, beta):
@@ -35,6 +36,23 @@ def make_stabilisers(F):
         return c * c * r1 + s * s * r2, c * s * (r1 - r2), s * s * r1 + c * c * r2
 
     @njit(inline="always", cache=True)
+    def pair_weight(w, w_dx, n):
+        """Gray 2001: f^n = (W_ij/W(Δp))^n, Δp the rest spacing [-].
+
+        w = W_ij, w_dx = W(Δp) [1/m²]; n [-].
+        """
+        return (w / w_dx) ** n
+
+    @njit(inline="always", cache=True)
+    def shifted_pair_weight(w, w_dx, n):
+        """Gray 2001: f^n less its value at the rest spacing, max(f^n − 1, 0) [-]: no pair at or
+        beyond Δp feels it, so a smoothly strained lattice keeps its stiffness.
+
+        w = W_ij, w_dx = W(Δp) [1/m²]; n [-].
+        """
+        return max((w / w_dx) ** n - one, zero)
+
+    @njit(inline="always", cache=True)
     def xsph_weight(m_j, rho_i, rho_j, W, eps):
         """Eq. (16): XSPH weight ε m_j W_ij / ρ̄_ij, ρ̄ = (ρ_i + ρ_j)/2 [-] (times v_j − v_i).
 
@@ -42,4 +60,5 @@ def make_stabilisers(F):
         """
         return eps * m_j * W / (half * (rho_i + rho_j))
 
-    return artificial_viscosity, artificial_stress, xsph_weight
+    return (artificial_viscosity, artificial_stress, pair_weight, shifted_pair_weight,
+            xsph_weight)

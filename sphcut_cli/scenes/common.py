@@ -64,6 +64,12 @@ def thermal_time_step(numerics, dx, materials):
     return 0.2 * numerics.cfl * dx * dx / alpha if alpha > 0 else math.inf
 
 
+def artificial_stress_options(numerics):
+    """The PhysicsOptions switches of a case's artificial stress."""
+    a = numerics.artificial_stress
+    return dict(artificial_stress=a.epsilon > 0, shifted_artificial_stress=a.weight == "shifted")
+
+
 def square_lattice(x0, x1, y0, y1, dx):
     """Cell-centred square lattice filling [x0, x1] × [y0, y1]."""
     nx = max(int(round((x1 - x0) / dx)), 1)

@@ -16,7 +16,10 @@ from ..physics.layout import (
     TOOL_SPEED, TOOL_X0, TOOL_Y0, WFR,
 )
 from ..engine.health import HealthLimits
-from .common import Scene, material_row, mechanical_time_step, numerics_row, thermal_time_step
+from .common import (
+    artificial_stress_options, Scene, material_row, mechanical_time_step, numerics_row,
+    thermal_time_step,
+)
 
 TOOL_SIZE_OVER_HEIGHT = 1.5   # thermal tool particles fill this × l_y back and up from the edge
 WORKPIECE, TOOL = 0, 1        # material and body indices
@@ -116,7 +119,7 @@ def build(case, points=None):
     conduction = case.numerics.heat_conduction
     options = PhysicsOptions(precision=case.numerics.precision, conduction=conduction,
                              plasticity=True,
-                             artificial_stress=case.numerics.artificial_stress.epsilon > 0,
+                             **artificial_stress_options(case.numerics),
                              gradient_correction=case.numerics.gradient_correction, contact=True)
     dt = mechanical_time_step(case.numerics, num[0], mat, speed)
     if conduction:

@@ -4,8 +4,13 @@ import math
 import numpy as np
 
 from ..physics.build import PhysicsOptions
-from ..physics.layout import FIXED_VELOCITY, MAT_K, MAT_RHO0, PID, Y
-from .common import material_row, mechanical_time_step, numerics_row, square_lattice, uniform_scene
+from ..physics.layout import (
+    FIXED_VELOCITY, IMAGE_GHOST, IMAGE_PARTNER, MAT_K, MAT_RHO0, PID, Y,
+)
+from .common import (
+    artificial_stress_options, material_row, mechanical_time_step, numerics_row, square_lattice,
+    uniform_scene,
+)
 
 KL = 1.875  # first cantilever mode
 
@@ -27,6 +32,20 @@ def thin_plate_period(L, H, E, nu, rho):
     return 2.0 * math.pi / omega
 
 
+def face_images(x, y, dx, support):
+    """(mirror, ghost): the held particles within one support of the face x = 0 (ghost) and
+    their mirror images x → −x, linked both ways (mirror: the other's index, else −1)."""
+    def key(a, b):   # lattice coordinates in half spacings
+        return int(round(2 * a / dx)), int(round(2 * b / dx))
+    index = {key(a, b): k for k, (a, b) in enumerate(zip(x, y))}
+    ghost = (x < 0) & (x > -support)
+    mirror = np.full(len(x), -1, dtype=np.int64)
+    for k in np.nonzero(ghost)[0]:
+        partner = index[key(-x[k], y[k])]
+        mirror[k], mirror[partner] = partner, k
+    return mirror, ghost
+
+
 def build(case):
     p, m = case.plate, case.plate.material
     dx = p.thickness_m / p.particles_over_thickness
@@ -37,9 +56,14 @@ def build(case):
     vy = np.where(x > 0, mode_velocity(np.maximum(x, 0.0), p.length_m, p.tip_speed_fraction * c0), 0.0)
     flags = np.where(x < 0, FIXED_VELOCITY, 0).astype(np.int64)
     num = numerics_row(case.numerics, dx)
+    mirror = np.full(len(x), -1, dtype=np.int64)
+    if p.clamp_face_images:
+        mirror, ghost = face_images(x, y, dx, 2 * case.numerics.h_over_dx * dx)
+        flags |= np.where(ghost, IMAGE_GHOST, np.where(mirror >= 0, IMAGE_PARTNER, 0))
     options = PhysicsOptions(precision=case.numerics.precision, conduction=False, plasticity=False,
-                             artificial_stress=case.numerics.artificial_stress.epsilon > 0,
-                             gradient_correction=case.numerics.gradient_correction)
+                             **artificial_stress_options(case.numerics),
+                             gradient_correction=case.numerics.gradient_correction,
+                             image_ghosts=p.clamp_face_images)
     dt = mechanical_time_step(case.numerics, num[0], mat, float(np.abs(vy).max()))
     margin = 0.5 * p.length_m
     box = (-clamp - 4 * dx, -p.length_m, p.length_m + margin, p.length_m)
@@ -52,4 +76,5 @@ def build(case):
 
     return uniform_scene(case.name, x, y, dx, mat, np.zeros(len(x), dtype=np.int64), num,
                          options, dt, p.end_time_s, box,
-                         fields=dict(vy=vy, flags=flags), histories={"tip_y": ("m", tip_y)})
+                         fields=dict(vy=vy, flags=flags), mirror=mirror,
+                         histories={"tip_y": ("m", tip_y)})

@@ -3,7 +3,9 @@ import numpy as np
 
 from ..physics.build import PhysicsOptions
 from ..physics.layout import M, PID, VX
-from .common import material_row, mechanical_time_step, numerics_row, uniform_scene
+from .common import (
+    artificial_stress_options, material_row, mechanical_time_step, numerics_row, uniform_scene,
+)
 
 
 def ring_lattice(r_in, r_out, dx):
@@ -28,7 +30,7 @@ def build(case):
     mat = np.array([material_row(m.density_kg_m3, m.youngs_modulus_GPa * 1e9, m.poisson_ratio)])
     num = numerics_row(case.numerics, dx)
     options = PhysicsOptions(precision=case.numerics.precision, conduction=False, plasticity=False,
-                             artificial_stress=case.numerics.artificial_stress.epsilon > 0,
+                             **artificial_stress_options(case.numerics),
                              gradient_correction=case.numerics.gradient_correction)
     dt = mechanical_time_step(case.numerics, num[0], mat, rg.speed_m_per_s)
     span = rg.centre_offset_m + rg.outer_radius_m

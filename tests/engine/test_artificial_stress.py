@@ -44,10 +44,11 @@ def tension_block(eps):
     return st
 
 
-def acceleration(correct, eps):
+def acceleration(correct, eps, shifted=False):
     st = cpu_rates(tension_block(eps),
                    PhysicsOptions(gradient_correction=correct, conduction=False,
-                                  plasticity=False, artificial_stress=True))
+                                  plasticity=False, artificial_stress=True,
+                                  shifted_artificial_stress=shifted))
     # 6 dx from the edges: beyond the reach (2 × 2h) of the edge's corrected gradients
     inside = (np.abs(st.s[X] - 11.5 * DX) < 5.6 * DX) & (np.abs(st.s[Y] - 11.5 * DX) < 5.6 * DX)
     return st.d[DVX, inside], st.d[DVY, inside]
@@ -67,3 +68,13 @@ def test_artificial_stress_softens_a_linear_tension_by_eps_c_bar(correct, c_bar)
     np.testing.assert_allclose(ax_gray, (1 - EPS * lattice_mean(H_OVER_DX, N, correct))
                                * ax_plain, rtol=1e-9)
     np.testing.assert_allclose(ay_gray, 0.0, atol=1e-9 * exact)
+
+
+@pytest.mark.parametrize("correct", [False, True])
+def test_shifted_weight_leaves_a_smooth_tension_on_the_rest_lattice_alone(correct):
+    # max(f^n − 1, 0) vanishes for every pair at or beyond dx: the tension keeps its divergence
+    ax_plain, _ = acceleration(correct, 0.0)
+    ax_shifted, ay_shifted = acceleration(correct, EPS, shifted=True)
+    np.testing.assert_allclose(ax_shifted, ax_plain, rtol=1e-12)
+    np.testing.assert_allclose(ay_shifted, 0.0, atol=1e-9 * S1 / 1000.0)
+

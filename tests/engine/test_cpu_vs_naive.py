@@ -71,11 +71,15 @@ def cpu_rates(st, options):
     return st
 
 
-@pytest.mark.parametrize("seed,correct", [(1, False), (2, False), (1, True)])
-def test_cpu_rates_match_the_naive_oracle(seed, correct):
-    st = cpu_rates(batch(seed), PhysicsOptions(gradient_correction=correct))
+@pytest.mark.parametrize("seed,correct,shifted", [(1, False, False), (2, False, False),
+                                                  (1, True, False), (3, False, True),
+                                                  (3, True, True)])
+def test_cpu_rates_match_the_naive_oracle(seed, correct, shifted):
+    st = cpu_rates(batch(seed), PhysicsOptions(gradient_correction=correct,
+                                               shifted_artificial_stress=shifted))
     ref = naive.rates(to_naive(st), dict(h=st.num[NUM_H], alpha=1.0, beta=1.0, eps=0.3, n=4.0,
-                                         wdx=st.num[NUM_W_DX], xsph=0.5), correct=correct)
+                                         wdx=st.num[NUM_W_DX], xsph=0.5, shifted=shifted),
+                      correct=correct)
     for name, col in RATES.items():
         scale = np.abs(ref[name]).max() + 1e-300
         np.testing.assert_allclose(st.d[col], ref[name], rtol=1e-9, atol=1e-11 * scale,

@@ -18,7 +18,8 @@ from tests.conftest import CASES, ROOT
 BUILDS = {"cut-fp64": PhysicsOptions(contact=True),
           "cut-fp32": PhysicsOptions(precision="float32", contact=True),
           "elastic-plate": PhysicsOptions(conduction=False, plasticity=False,
-                                          gradient_correction=True),
+                                          gradient_correction=True, image_ghosts=True,
+                                          shifted_artificial_stress=True),
           "heat-only": PhysicsOptions(mechanics=False, mirror_ghosts=True)}
 
 

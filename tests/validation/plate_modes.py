@@ -14,8 +14,13 @@ from tests.naive import correction, kernel
 from tests.validation.plate_fem import plane_strain_elasticity
 
 
-def modal_period(length, thickness, clamp, per_thickness, h_over_dx, E, nu, rho):
-    """First period [s] of the discrete plate; plane strain, S_zz kept (λ of 3D)."""
+def modal_period(length, thickness, clamp, per_thickness, h_over_dx, E, nu, rho,
+                 face_images=False):
+    """First period [s] of the discrete plate; plane strain, S_zz kept (λ of 3D).
+
+    face_images: the held particles within 2h of the face move as −u of their mirror images
+    and, like the rest of the clamp, carry no strain energy (K = Pᵀ K_plate P); else they are
+    at rest and the whole lattice's strain energy counts."""
     dx = thickness / per_thickness
     h = h_over_dx * dx
     x, y = square_lattice(-clamp, length, -0.5 * thickness, 0.5 * thickness, dx)   # the scene's
@@ -25,6 +30,8 @@ def modal_period(length, thickness, clamp, per_thickness, h_over_dx, E, nu, rho)
     tree = cKDTree(np.c_[x, y])
     rows, cols, vals = [], [], []
     for i in range(n):
+        if face_images and x[i] < 0:
+            continue
         js = np.array([j for j in tree.query_ball_point((x[i], y[i]), 2 * h * (1 - 1e-12))
                        if j != i])
         dxm, dym = (x[i] - x[js])[None, :], (y[i] - y[js])[None, :]
@@ -44,8 +51,20 @@ def modal_period(length, thickness, clamp, per_thickness, h_over_dx, E, nu, rho)
         vals.append(Ki.ravel())
     K = sparse.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
                           shape=(2 * n, 2 * n)).tocsc()
-    free = np.repeat(x > 0, 2)
-    K = K[free][:, free]
+    free = x > 0
+    if face_images:
+        image = np.flatnonzero((x < 0) & (x > -2 * h))
+        partner = tree.query(np.c_[-x[image], y[image]])[1]
+        column = np.cumsum(free) - 1   # a free particle's place among the free ones
+        rows = np.r_[np.flatnonzero(free), image]
+        cols = np.r_[column[free], column[partner]]
+        signs = np.r_[np.ones(free.sum()), -np.ones(image.size)]
+        P = sparse.coo_matrix((np.r_[signs, signs], (np.r_[2 * rows, 2 * rows + 1],
+                                                     np.r_[2 * cols, 2 * cols + 1])),
+                              shape=(2 * n, 2 * int(free.sum()))).tocsr()
+        K = (P.T @ K @ P).tocsc()
+    else:
+        K = K[np.repeat(free, 2)][:, np.repeat(free, 2)]
     mass = sparse.identity(K.shape[0]) * rho * dx * dx
     omega2 = splinalg.eigsh(K, k=1, M=mass, sigma=0, which="LM")[0]
     return 2 * math.pi / math.sqrt(omega2[0])
