@@ -45,8 +45,8 @@ def make_stabilisers(F):
 
     @njit(inline="always", cache=True)
     def shifted_pair_weight(w, w_dx, n):
-        """Gray 2001: f^n less its value at the rest spacing, max(f^n − 1, 0) [-]: no pair at or
-        beyond Δp feels it, so a smoothly strained lattice keeps its stiffness.
+        """Gray 2001: f^n, less (sphcut's variant) its value at the rest spacing: max(f^n − 1, 0)
+        [-]. No pair at or beyond Δp feels it, so a smoothly strained lattice keeps its stiffness.
 
         w = W_ij, w_dx = W(Δp) [1/m²]; n [-].
         """

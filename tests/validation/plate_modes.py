@@ -1,6 +1,7 @@
 """The plate's first period as its discrete linear operator gives it: a modal analysis, in NumPy,
 of the corrected SPH plate at rest (K = Σ_i V_i B_iᵀ D B_i from the velocity gradient of the
-naive oracle's corrected gradient, lumped masses, the clamp's particles held). No artificial
+naive oracle's corrected gradient, lumped masses, the clamp held at rest or by odd images of
+the plate, a constraint u_image = −u_partner written into K). No artificial
 terms and no large deflection: the period the scheme would have if it had no tensile instability."""
 import math
 
