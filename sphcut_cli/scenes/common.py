@@ -70,6 +70,16 @@ def artificial_stress_options(numerics):
     return dict(artificial_stress=a.epsilon > 0, shifted_artificial_stress=a.weight == "shifted")
 
 
+def lattice_index(x, y, dx):
+    """find(a, b): the index of the lattice particle at (a, b) [m], cell- or node-centred alike
+    (positions keyed in half spacings)."""
+    def key(a, b):
+        return int(round(2 * a / dx)), int(round(2 * b / dx))
+    index = {key(a, b): k for k, (a, b) in enumerate(zip(x, y))}
+    assert len(index) == len(x)
+    return lambda a, b: index[key(a, b)]
+
+
 def square_lattice(x0, x1, y0, y1, dx):
     """Cell-centred square lattice filling [x0, x1] × [y0, y1]."""
     nx = max(int(round((x1 - x0) / dx)), 1)

@@ -11,7 +11,9 @@ import numpy as np
 
 from ..physics.build import PhysicsOptions
 from ..physics.layout import FIXED_TEMPERATURE, FIXED_VELOCITY, MIRROR_ODD
-from .common import material_row, numerics_row, square_lattice, thermal_time_step, uniform_scene
+from .common import (
+    lattice_index, material_row, numerics_row, square_lattice, thermal_time_step, uniform_scene,
+)
 
 GHOST_LAYERS = 3  # ≥ the kernel support 2h = 3 dx: no particle inside sees past the ghosts
 GHOST_BODY = -1   # `body` of a ghost particle in the result file
@@ -33,14 +35,11 @@ def mirror_ghosts(x, y, dx, width, face=None):
         behind = x < face - 0.25 * dx
         xr = np.where(behind, 2 * face - x, x)
         odd = behind
-    def key(a, b):   # lattice coordinates in half spacings (cell- or node-centred alike)
-        return int(round(2 * a / dx)), int(round(2 * b / dx))
-    index = {key(a, b): k for k, (a, b) in enumerate(zip(x, y))}
-    assert len(index) == len(x)
+    find = lattice_index(x, y, dx)
     reflected = (xr != x) | (yr != y)
     mirror = np.full(len(x), -1, dtype=np.int64)
     for k in np.nonzero(reflected)[0]:
-        mirror[k] = index[key(xr[k], yr[k])]
+        mirror[k] = find(xr[k], yr[k])
     return mirror, odd
 
 

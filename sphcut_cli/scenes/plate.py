@@ -8,8 +8,8 @@ from ..physics.layout import (
     FIXED_VELOCITY, IMAGE_GHOST, IMAGE_PARTNER, MAT_K, MAT_RHO0, PID, Y,
 )
 from .common import (
-    artificial_stress_options, material_row, mechanical_time_step, numerics_row, square_lattice,
-    uniform_scene,
+    artificial_stress_options, lattice_index, material_row, mechanical_time_step, numerics_row,
+    square_lattice, uniform_scene,
 )
 
 KL = 1.875  # first cantilever mode
@@ -35,13 +35,11 @@ def thin_plate_period(L, H, E, nu, rho):
 def face_images(x, y, dx, support):
     """(mirror, ghost): the held particles within one support of the face x = 0 (ghost) and
     their mirror images x → −x, linked both ways (mirror: the other's index, else −1)."""
-    def key(a, b):   # lattice coordinates in half spacings
-        return int(round(2 * a / dx)), int(round(2 * b / dx))
-    index = {key(a, b): k for k, (a, b) in enumerate(zip(x, y))}
+    find = lattice_index(x, y, dx)
     ghost = (x < 0) & (x > -support)
     mirror = np.full(len(x), -1, dtype=np.int64)
     for k in np.nonzero(ghost)[0]:
-        partner = index[key(-x[k], y[k])]
+        partner = find(-x[k], y[k])
         mirror[k], mirror[partner] = partner, k
     return mirror, ghost
 
