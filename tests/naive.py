@@ -117,3 +117,29 @@ def rates(p, num, correct=False):
     for k in ("dx", "dy", "dvx", "dvy"):
         out[k] = np.where(p["fixed_v"], 0, out[k])
     return out
+
+
+def radial_return(jc, G, S, eps, T, dt, norm="correct"):
+    """Eq. (8)'s return by plain bisection on g(Δλ) = ‖S‖ − 2GΔλ − √⅔ σ_y(ε̄ + √⅔Δλ, √⅔Δλ/dt, T),
+    Johnson–Cook written out here. S = (Sxx, Sxy, Syy, Szz); norm "correct" (S:S with 2 Sxy²) or
+    "reference_solver" (Sxy² once, after a yield check on the true von Mises stress).
+    Returns (S after the return, Δε̄)."""
+    A, B, C, m, n, rate0, Tr, Tm = jc
+    S = np.asarray(S, dtype=float)
+    theta = np.clip((T - Tr) / (Tm - Tr), 0.0, 1.0)
+
+    def sigma_y(e, rate):
+        return (A + B * e ** n) * (1 + C * np.log1p(rate / rate0)) * (1 - theta ** m)
+
+    true = np.sqrt(S[0] ** 2 + S[2] ** 2 + S[3] ** 2 + 2 * S[1] ** 2)
+    size = true if norm == "correct" else np.sqrt(S[0] ** 2 + S[2] ** 2 + S[3] ** 2 + S[1] ** 2)
+    k = np.sqrt(2.0 / 3.0)
+    g = lambda dl: size - 2 * G * dl - k * sigma_y(eps + k * dl, k * dl / dt)
+    if np.sqrt(1.5) * true <= sigma_y(eps, 0.0) or g(0.0) <= 0:
+        return S, 0.0
+    lo, hi = 0.0, size / (2 * G)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if g(mid) > 0 else (lo, mid)
+    dl = 0.5 * (lo + hi)
+    return S * (1 - 2 * G * dl / size), k * dl

@@ -164,6 +164,9 @@ class Numerics(Section):
     gradient_correction: bool = False
     return_rtol: Annotated[float, Field(gt=0, lt=1e-2)] = 1e-10
     return_max_iterations: Annotated[int, Field(ge=1, le=1000)] = 50
+    # "reference_solver" reproduces the paper's solver, which returns onto a norm without the
+    # factor 2 on Sxy² (σ_vm = √2 σ_y in pure shear after the return): wrong, for reproduction only
+    return_norm: Literal["correct", "reference_solver"] = "correct"
     # particles closer than 0.3 dx: stop the run (true) or count them in the `paired_particles`
     # history (false); unset: the scene's default (false for cutting, true elsewhere)
     stop_on_pairing: Optional[bool] = None

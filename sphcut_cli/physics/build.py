@@ -36,18 +36,21 @@ class PhysicsOptions:
     image_ghosts: bool = False     # a clamp face held by odd images of the free particles
     # the artificial stress's pair weight: Gray's f^n, or f^n less its value at the rest spacing
     shifted_artificial_stress: bool = False
+    # the radial return's norm: "correct", or "reference_solver" (a reproduction switch, wrong in
+    # shear: the paper's solver drops the factor 2 on Sxy², method.md §2)
+    return_norm: str = "correct"
 
 
 @lru_cache(maxsize=None)
-def make_scalar_physics(precision="float64"):
-    """The scalar physics functions for one float type, as a namespace."""
+def make_scalar_physics(precision="float64", return_norm="correct"):
+    """The scalar physics functions for one float type and return norm, as a namespace."""
     F = PRECISIONS[precision]
     ns = SimpleNamespace(F=F)
     ns.kernel_value, ns.kernel_derivative = make_kernel(F)
     ns.pressure, ns.sound_speed = make_eos(F)
     ns.jaumann_rate, ns.deviator_norm, ns.von_mises, ns.elastic_energy_density = make_stress(F)
     (ns.homologous_temperature, ns.rate_factor, ns.flow_stress, ns.flow_stress_slope,
-     ns.radial_return) = make_plasticity(F, ns.deviator_norm)
+     ns.radial_return) = make_plasticity(F, ns.deviator_norm, return_norm)
     (ns.pair_conductivity, ns.pair_heat_flux, ns.mirror_temperature,
      ns.plastic_heating) = make_heat(F)
     (ns.artificial_viscosity, ns.artificial_stress, ns.pair_weight, ns.shifted_pair_weight,
@@ -72,7 +75,7 @@ def make_physics(options: PhysicsOptions):
     from .tool_contact import make_contact_i
     from .update import make_update_i
 
-    ns = SimpleNamespace(**vars(make_scalar_physics("float64")))
+    ns = SimpleNamespace(**vars(make_scalar_physics("float64", options.return_norm)))
     ns.options = options
     ns.rates_i = make_rates_i(make_scalar_physics(options.precision), options)
     ns.moments_i = make_moments_i(make_scalar_physics(options.precision))

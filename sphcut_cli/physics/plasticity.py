@@ -4,7 +4,20 @@ import math
 from numba import njit
 
 
-def make_plasticity(F, deviator_norm):
+RETURN_NORMS = ("correct", "reference_solver")
+
+
+def make_plasticity(F, deviator_norm, return_norm="correct"):
+    """Johnson–Cook flow stress and its radial return for one float type.
+
+    return_norm "correct" returns onto ‖S‖ = √(S:S), the von Mises surface. "reference_solver" is
+    a reproduction switch, and wrong: it returns onto √(Sxx² + Syy² + Szz² + Sxy²), without the
+    factor 2 on Sxy², as the open solver behind the paper does (method.md §2), so that
+    its published forces can be reproduced; after such a return σ_vm = √2 σ_y in pure shear.
+    """
+    if return_norm not in RETURN_NORMS:
+        raise ValueError(f"return_norm: {return_norm!r} is not one of {RETURN_NORMS}")
+    reference = return_norm == "reference_solver"
     zero, one, two = F(0.0), F(1.0), F(2.0)
     s23 = F(math.sqrt(2.0 / 3.0))
     s32 = F(math.sqrt(1.5))
@@ -54,6 +67,16 @@ def make_plasticity(F, deviator_norm):
         return (dhard * R + hard * dR) * soft
 
     @njit(inline="always", cache=True)
+    def reference_solver_norm(sxx, sxy, syy, szz):
+        """method.md §2: the reference solver's √(Sxx² + Syy² + Szz² + Sxy²) [Pa], wrong in shear.
+
+        S deviatoric stress [Pa]. Only for the reproduction switch return_norm = "reference_solver".
+        """
+        return math.sqrt(sxx * sxx + syy * syy + szz * szz + sxy * sxy)
+
+    returned_norm = reference_solver_norm if reference else deviator_norm
+
+    @njit(inline="always", cache=True)
     def radial_return(jc, G, sxx, sxy, syy, szz, eps, T, dt, rtol, maxit):
         """Eq. (8) radial return: solve g(Δλ) = ‖S_tr‖ − 2GΔλ − √⅔ σ_y(ε̄ + √⅔Δλ, √⅔Δλ/dt, T) = 0.
 
@@ -61,10 +84,14 @@ def make_plasticity(F, deviator_norm):
         bisection when a step leaves the bracket) in [0, the perfectly plastic Δλ] (σ_y grows
         with Δλ), converged when |g| ≤ rtol ‖S_tr‖ or the bracket is below rtol of Δλ, at most
         maxit iterations. Returns (sxx, sxy, syy, szz, Δε̄, σ_y, failed).
+        The yield check is on the true von Mises stress; ‖·‖ is the build's return norm.
         """
-        norm = deviator_norm(sxx, sxy, syy, szz)
         sy0 = flow_stress(jc, eps, zero, T)
-        if s32 * norm <= sy0:
+        if s32 * deviator_norm(sxx, sxy, syy, szz) <= sy0:
+            return sxx, sxy, syy, szz, zero, sy0, False
+        norm = returned_norm(sxx, sxy, syy, szz)
+        if s23 * sy0 >= norm:
+            # only with the reference norm: yielding by von Mises, inside its own surface
             return sxx, sxy, syy, szz, zero, sy0, False
         lo = zero
         hi = (norm - s23 * sy0) / (two * G)

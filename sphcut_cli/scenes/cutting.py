@@ -120,7 +120,8 @@ def build(case, points=None):
     options = PhysicsOptions(precision=case.numerics.precision, conduction=conduction,
                              plasticity=True,
                              **artificial_stress_options(case.numerics),
-                             gradient_correction=case.numerics.gradient_correction, contact=True)
+                             gradient_correction=case.numerics.gradient_correction, contact=True,
+                             return_norm=case.numerics.return_norm)
     dt = mechanical_time_step(case.numerics, num[0], mat, speed)
     if conduction:
         dt = min(dt, thermal_time_step(case.numerics, dx, mat))

@@ -17,6 +17,7 @@ from tests.conftest import CASES, ROOT
 
 BUILDS = {"cut-fp64": PhysicsOptions(contact=True),
           "cut-fp32": PhysicsOptions(precision="float32", contact=True),
+          "cut-reference-return": PhysicsOptions(contact=True, return_norm="reference_solver"),
           "elastic-plate": PhysicsOptions(conduction=False, plasticity=False,
                                           gradient_correction=True, image_ghosts=True,
                                           shifted_artificial_stress=True),
@@ -64,6 +65,14 @@ def test_simulated_cuda_engine_matches_the_cpu_engine_on_a_batched_cut_in_contac
     rep = _simulate(str(CASES / "ti6al4v-quick.toml"), "3")
     # a tiny cut (the simulator is slow), with the thermal tool of the case
     assert rep["n_particles"] <= 400 and rep["n_cases"] == 2 and rep["in_contact"] > 0
+    for k in ("s", "d", "aux", "cont", "iv"):
+        assert rep[k] <= 1e-13, (k, rep[k])
+
+
+def test_simulated_cuda_engine_matches_the_cpu_engine_with_the_reference_solvers_return():
+    rep = _simulate(str(CASES / "ti6al4v-quick.toml"), "3",
+                    'numerics.return_norm="reference_solver"')
+    assert rep["return_norm"] == "reference_solver" and rep["plastic"] > 0
     for k in ("s", "d", "aux", "cont", "iv"):
         assert rep[k] <= 1e-13, (k, rep[k])
 

@@ -1,6 +1,7 @@
 """Johnson–Cook flow stress (Eq. 8) against hand values, and the radial return."""
 import math
 
+import numpy as np
 import pytest
 
 from sphcut_cli.physics.build import make_scalar_physics
@@ -89,3 +90,58 @@ def test_return_converges_at_first_yield_and_nanosecond_steps(eps, over):
                                                           1e-9, 1e-10, 50)
     assert not failed
     assert ph.von_mises(sxx, sxy, syy, szz) == pytest.approx(sy, rel=1e-8)
+
+
+# The reproduction switch: the paper's solver checks yield on the true von Mises stress and then
+# returns onto √(Sxx² + Syy² + Szz² + Sxy²) (method.md §2). Hand values of σ_vm/σ_y after that
+# return: ‖S_tr‖/‖S_tr‖_ref, the radial return keeping the deviator's direction.
+ref = make_scalar_physics("float64", "reference_solver")
+REFERENCE_RATIO = {"pure_shear": math.sqrt(2.0),                           # √(2τ²)/√(τ²)
+                   "uniaxial": 1.0,                                        # no shear
+                   "mixed": math.sqrt((1 + 0.09 + 0.49 + 2 * 1.44) / (1 + 0.09 + 0.49 + 1.44))}
+
+
+@pytest.mark.parametrize("name", STATES)
+@pytest.mark.parametrize("norm", ["correct", "reference_solver"])
+def test_von_mises_over_yield_after_the_return_with_either_norm(name, norm):
+    phn = make_scalar_physics("float64", norm)
+    eps0, dt, T = 0.2, 1e-9, 600.0
+    nxx, nxy, nyy, nzz, de, sy, failed = phn.radial_return(JC, G, *STATES[name], eps0, T, dt,
+                                                           1e-12, 50)
+    assert not failed and de > 0
+    assert sy == pytest.approx(ph.flow_stress(JC, eps0 + de, de / dt, T), rel=1e-12)
+    expected = REFERENCE_RATIO[name] if norm == "reference_solver" else 1.0
+    assert ph.von_mises(nxx, nxy, nyy, nzz) / sy == pytest.approx(expected, rel=1e-9)
+
+
+def test_reference_norm_leaves_a_shear_between_its_surface_and_von_mises_elastic():
+    # τ between σ_y/√3 (von Mises yields) and √⅔ σ_y (the reference norm's surface): the check
+    # says plastic, the return finds nothing to return, as the reference solver's Δλ → 0
+    tau = 0.7 * 862e6
+    out = ref.radial_return(JC, G, 0.0, tau, 0.0, 0.0, 0.0, 300.0, 1e-9, 1e-12, 50)
+    assert out[:4] == (0.0, tau, 0.0, 0.0) and out[4] == 0.0 and not out[6]
+
+
+def test_reference_norm_is_refused_by_name():
+    from sphcut_cli.physics.plasticity import make_plasticity
+    with pytest.raises(ValueError, match="return_norm"):
+        make_plasticity(float, ph.deviator_norm, "reference")
+
+
+@pytest.mark.parametrize("norm", ["correct", "reference_solver"])
+def test_return_matches_the_naive_bisection_on_random_states(norm):
+    from tests import naive
+    phn = make_scalar_physics("float64", norm)
+    rng = np.random.default_rng(3)
+    returned = 0
+    for _ in range(200):
+        sxx, sxy, syy = rng.normal(0.0, 1.2e9, 3)
+        S = (sxx, sxy, syy, -sxx - syy)
+        eps, T, dt = rng.uniform(0, 1), rng.uniform(300, 1500), 10 ** rng.uniform(-10, -8)
+        out = phn.radial_return(JC, G, *S, eps, T, dt, 1e-13, 100)
+        S_ref, de_ref = naive.radial_return(JC, G, S, eps, T, dt, norm)
+        assert not out[6]
+        assert np.allclose(out[:4], S_ref, rtol=1e-9, atol=1e-6 * np.abs(S).max())
+        assert out[4] == pytest.approx(de_ref, rel=1e-8, abs=1e-15)
+        returned += de_ref > 0
+    assert returned > 100
