@@ -286,7 +286,8 @@ def bench(suite: str = typer.Option("quick", "--suite",
     """Chart speed against size, accuracy against cost, and where the methods fail.
 
     Writes DIR/bench.json and DIR/bench-speed.png, bench-accuracy.png (error against wall time,
-    Pareto front marked) and bench-stability.png (which settings the health checks stop).
+    Pareto front marked), bench-stability.png (which settings the health checks stop) and
+    bench-forces.png (the cut's steady forces against dx, both returns, extrapolated).
     """
     from .bench.suites import SUITES
     if suite not in SUITES:

@@ -1,4 +1,5 @@
-"""PNG charts of a bench body: speed vs size, accuracy vs cost (Pareto front marked), stability."""
+"""PNG charts of a bench body: speed vs size, accuracy vs cost (Pareto front marked), stability,
+the cut's steady forces against resolution."""
 import math
 
 import matplotlib
@@ -88,4 +89,39 @@ def _save(fig, path):
 def all_charts(body, out_dir):
     return [speed_chart(body, out_dir / "bench-speed.png"),
             accuracy_chart(body, out_dir / "bench-accuracy.png"),
-            stability_chart(body, out_dir / "bench-stability.png")]
+            stability_chart(body, out_dir / "bench-stability.png"),
+            forces_chart(body, out_dir / "bench-forces.png")]
+
+
+NORM_STYLE = {"correct": ("tab:blue", "o", "correct return"),
+              "reference_solver": ("tab:red", "s", "reference solver's return")}
+
+
+def forces_chart(body, path):
+    """Steady Fc and Ft against the particle spacing, per return norm, with the Richardson
+    limit at dx = 0 (its uncertainty as the bar) and the measured force as a band."""
+    conv = body.get("convergence") or {}
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for ax, force in zip(axes, ("Fc", "Ft")):
+        meas = conv.get("measured", {})
+        if force in meas:
+            m, u = meas[force], meas.get(f"{force}_uncertainty", 0.0)
+            ax.axhspan(m - u, m + u, color="0.85")
+            ax.axhline(m, color="k", lw=1, label=f"measured {m:g} ± {u:g}")
+        for norm, entry in conv.get("norms", {}).items():
+            color, marker, name = NORM_STYLE[norm]
+            dx = [h * 1e6 for h in entry["dx_m"]]
+            f = entry[force]
+            err = [s if s is not None and math.isfinite(s) else 0.0 for s in f["scatter"]]
+            ax.errorbar(dx, f["values"], yerr=err, fmt=marker + "-", color=color, capsize=3,
+                        label=name)
+            if f.get("asymptotic"):
+                ax.errorbar([0.0], [f["extrapolated"]], yerr=[f["uncertainty"]], fmt="*",
+                            color=color, ms=10, capsize=4,
+                            label=f"limit {f['extrapolated']:.1f} (order {f['order']:.2f})")
+        ax.set_xlim(left=-1.0)
+        ax.set(xlabel="particle spacing dx [µm]", ylabel=f"{force} [N/mm]",
+               title=f"steady {force} (bars: the steady window's scatter)")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    return _save(fig, path)

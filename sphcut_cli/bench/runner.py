@@ -9,6 +9,7 @@ from pathlib import Path
 
 from ..case.load import load_case
 from ..results.h5 import read_result
+from .convergence import force_convergence
 from .metrics import force_error, heat_step_error, pareto_front, plate_period_error
 from .speed import step_throughput
 from .suites import PAPER, SUITES
@@ -90,7 +91,11 @@ def accuracy_vs_cost(suite, engine, say):
                 row["error"] = heat_step_error(case, snaps[-1])
                 row["error_of"] = "L2 of T vs erf profile"
             else:
-                row.update(Fc=res.forces["Fc"], Ft=res.forces["Ft"])
+                wp = case.workpiece
+                row.update(Fc=res.forces["Fc"], Ft=res.forces["Ft"],
+                           dx_m=wp.height_mm * 1e-3 / (wp.particles_over_height - 1),
+                           Fc_scatter=res.forces.get("Fc_std", math.nan),
+                           Ft_scatter=res.forces.get("Ft_std", math.nan))
                 if reference is None:
                     reference = row
                     row["error"] = 0.0
@@ -131,6 +136,7 @@ def run_suite(name, engine="cpu", say=print, peer=True):
                 started=time.strftime("%Y-%m-%dT%H:%M:%S%z"))
     body["speed"] = speed_vs_size(suite, engines, say)
     body["accuracy"] = accuracy_vs_cost(suite, engine, say)
+    body["convergence"] = force_convergence(body["accuracy"], load_case(CASES / PAPER))
     body["stability"] = stability_map(suite, engine, say)
     if peer:
         from .peer import compare_rings

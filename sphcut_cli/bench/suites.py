@@ -32,7 +32,11 @@ def _cut(label, cut_len, rows, *extra, **setting):
     return Run("cut", label, QUICK_CUT, over, dict(rows=rows, **setting))
 
 
-def _accuracy(plate_n, plate_end, heat_dx, cut_len, cut_rows, ref_rows, wp_len):
+REFERENCE_NORM = 'numerics.return_norm="reference_solver"'
+
+
+def _accuracy(plate_n, plate_end, heat_dx, cut_len, cut_rows, ref_rows, wp_len,
+              reference_norm_rows=()):
     # the plate case's kernel-gradient correction against the classic scheme (Gray 2001)
     runs = [Run("plate", f"plate n={n}{label}", PLATE,
                 (f"plate.particles_over_thickness={n}", f"plate.end_time_s={plate_end}", *extra),
@@ -45,6 +49,9 @@ def _accuracy(plate_n, plate_end, heat_dx, cut_len, cut_rows, ref_rows, wp_len):
     mid = cut_rows[-1]
     runs.append(_cut(f"cut rows={ref_rows} (reference)", cut_len, ref_rows, wp))
     runs += [_cut(f"cut rows={r}", cut_len, r, wp) for r in cut_rows]
+    # the paper's solver's return (a reproduction switch): its forces against resolution too
+    runs += [_cut(f"cut rows={r} reference norm", cut_len, r, wp, REFERENCE_NORM,
+                  return_norm="reference_solver") for r in reference_norm_rows]
     runs += [
         _cut(f"cut rows={mid} fp32", cut_len, mid, wp, 'numerics.precision="float32"',
              precision="float32"),
@@ -86,7 +93,8 @@ def _stability(plate_end, cut_len, cut_rows, wp_len):
 SUITES = {
     # seconds in a process whose kernels are compiled already: one run of each kind
     "tiny": Suite(speed_rows=[13], speed_seconds=0.05,
-                  accuracy=[r for r in _accuracy([6], 0.25, [20e-6], 0.02, [13], 17, 0.7)
+                  accuracy=[r for r in _accuracy([6], 0.25, [20e-6], 0.02, [13], 17, 0.7,
+                                                 [13])
                             if "fp32" not in r.label and "adiabatic" not in r.label
                             and "x100" not in r.label and "tool" not in r.label],
                   stability=[r for r in _stability(0.01, 0.02, 13, 0.7)
@@ -94,10 +102,12 @@ SUITES = {
                                                                    "plate cfl=0.8")]),
     "quick": Suite(speed_rows=[13, 17, 25, 33], speed_seconds=1.0,
                    accuracy=_accuracy([6, 8, 10], 0.32, [20e-6, 10e-6], 0.2, [13, 17, 21],
-                                      29, 1.0),
+                                      29, 1.0, [13, 17, 21, 29]),
                    stability=_stability(0.2, 0.1, 13, 0.7)),
+    # the cut of the quick case (1.5 mm workpiece, 0.8 mm of cut) at 17–41 rows, both returns:
+    # the steady forces' convergence, extrapolated (bench.convergence)
     "full": Suite(speed_rows=[21, 31, 41, 61], speed_seconds=3.0,
-                  accuracy=_accuracy([6, 8, 10, 14, 20], 0.32, [20e-6, 10e-6, 5e-6], 1.0,
-                                     [21, 31, 41], 61, 3.0),
+                  accuracy=_accuracy([6, 8, 10, 14, 20], 0.32, [20e-6, 10e-6, 5e-6], 0.8,
+                                     [17, 21, 29], 41, 1.5, [17, 21, 29, 41]),
                   stability=_stability(0.2, 0.3, 17, 1.5)),
 }

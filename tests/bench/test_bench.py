@@ -3,6 +3,7 @@ against the exact answers) and the stability map, and the three charts are PNGs.
 import json
 import math
 
+import pytest
 from typer.testing import CliRunner
 
 from sphcut_cli.bench.metrics import pareto_front
@@ -32,11 +33,20 @@ def test_tiny_bench_writes_json_and_charts(tmp_path):
     assert 0.0 < acc["heat dx=20um"]["error"] < 0.3
     assert acc["cut rows=17 (reference)"]["error"] == 0.0
     assert math.isfinite(acc["cut rows=13 mass x10"]["error"])
+    # the reproduction switch's run, and the forces against dx: two spacings, no extrapolation
+    assert acc["cut rows=13 reference norm"]["status"] == "complete"
+    conv = body["convergence"]
+    assert conv["measured"]["Fc"] == 157.5 and conv["measured"]["Ft_uncertainty"] == 5.1
+    assert conv["norms"]["correct"]["rows"] == [17, 13]
+    assert conv["norms"]["correct"]["dx_m"][0] == pytest.approx(0.3e-3 / 16)
+    assert conv["norms"]["reference_solver"]["rows"] == [13]
+    assert "extrapolated" not in conv["norms"]["correct"]["Fc"]
     assert any(a.get("pareto") for a in body["accuracy"])
     stab = {s["label"]: s for s in body["stability"]}
     assert stab["plate default"]["status"] == "complete"
     # CFL 0.8 on h = 1.3 dx is dt > dx/c: the health checks stop it, it gives no numbers
     assert stab["plate cfl=0.8"]["status"] == "failed"
     assert stab["plate cfl=0.8"]["reason"].startswith("energy_growth")
-    for name in ("bench-speed.png", "bench-accuracy.png", "bench-stability.png"):
+    for name in ("bench-speed.png", "bench-accuracy.png", "bench-stability.png",
+                 "bench-forces.png"):
         assert (tmp_path / name).read_bytes()[:8] == PNG

@@ -49,7 +49,8 @@ TRUTH = (0.62, 2.7)   # chosen in session 2, before any of the fits above
 MU0 = [0.3, 0.5, 0.7, 0.9]
 Q = [1.0, 2.5, 4.0, 5.5]
 TINY = ["workpiece.particles_over_height=17", "workpiece.length_mm=0.8", "cut.length_mm=0.2",
-        "output.snapshots=0", "output.history_rows=60", "tool.thermal=false"]
+        "output.snapshots=0", "output.history_rows=60", "tool.thermal=false",
+        "tool.edge_radius_mm=0.0028"]   # the edge the findings above were measured with
 
 
 @pytest.fixture(scope="module")
