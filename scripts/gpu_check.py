@@ -1,4 +1,4 @@
-"""The GPU check (issue #6), one call on a GPU machine, well under 8 minutes:
+"""The GPU check, one call on a GPU machine, well under 8 minutes:
 
 1. agreement: the quick cut (0.1 mm) on the CPU and the CUDA engine, fp64: force histories and
    final fields, and the state after 10 steps (round-off only);

@@ -50,3 +50,30 @@ def test_jitted_physics_is_documented_and_numpy_free(path):
 @pytest.mark.parametrize("path", sorted(PKG.rglob("*.py")), ids=lambda p: p.name)
 def test_modules_stay_under_400_lines(path):
     assert len(path.read_text().splitlines()) <= 400
+
+
+ROOT = PKG.parent
+PRODUCT = sorted([ROOT / "README.md", ROOT / "Makefile", *(ROOT / "docs").glob("*.md"),
+                  *PKG.rglob("*.py"), *(ROOT / "tests").rglob("*.py"), *(ROOT / "scripts").glob("*"),
+                  *(ROOT / "cases").rglob("*.toml")])
+PRODUCT = [p for p in PRODUCT if p.is_file() and p.name != "test_rules.py"]
+# words about how the product was made, not what it is
+HISTORY = re.compile(r"\bsessions?\b|development machine|\bissue #?\d|\(#\d+\)|\.\./shared",
+                     re.IGNORECASE)
+
+
+@pytest.mark.parametrize("path", PRODUCT, ids=lambda p: str(p.relative_to(ROOT)))
+def test_the_product_speaks_of_itself_not_of_its_making(path):
+    for k, line in enumerate(path.read_text().splitlines(), 1):
+        assert not HISTORY.search(line), f"{path.relative_to(ROOT)}:{k}: {line.strip()}"
+
+
+def test_every_cited_section_and_document_resolves():
+    method = (ROOT / "docs" / "method.md").read_text()
+    sections = set(re.findall(r"^## §(\d+)", method, re.MULTILINE))
+    for path in PRODUCT:
+        text = path.read_text()
+        for n in re.findall(r"method\.md §(\d+)", text):
+            assert n in sections, f"{path.relative_to(ROOT)} cites method.md §{n}"
+        for doc in re.findall(r"\bdocs/([\w-]+\.md)", text):
+            assert (ROOT / "docs" / doc).exists(), f"{path.relative_to(ROOT)} cites docs/{doc}"

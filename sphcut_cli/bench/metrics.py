@@ -16,7 +16,7 @@ def zero_crossings(t, y):
 
 def plate_period_error(case, history):
     """Relative error of the period measured from the tip's zero crossings against
-    thin_plate_period (validation.md §1)."""
+    thin_plate_period (docs/validation.md, the plate)."""
     p, m = case.plate, case.plate.material
     theory = thin_plate_period(p.length_m, p.thickness_m, m.youngs_modulus_GPa * 1e9,
                                m.poisson_ratio, m.density_kg_m3)

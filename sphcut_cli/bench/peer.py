@@ -1,8 +1,8 @@
 """A peer in the same run: PySPH's colliding-rings example and sphcut's rings case at the same
 size (Gray, Monaghan & Swift 2001: dx = 0.5 mm, 0.059 c0), alternated, medians compared.
 
-PySPH is not a dependency: point SPHCUT_PYSPH_PYTHON at an interpreter that has it (README:
-"A peer side by side"), or have it importable here. PySPH's time loop is timed by PySPH itself
+PySPH is not a dependency: point SPHCUT_PYSPH_PYTHON at an interpreter that has it (docs/performance.md,
+"A peer in the same run"), or have it importable here. PySPH's time loop is timed by PySPH itself
 ("Run took"), without its compilation; sphcut's loop likewise excludes the first (compiling) step.
 PySPH's scheme evaluates forces twice a step (predict–evaluate–correct), sphcut's once: both
 ratios are reported.
@@ -62,7 +62,7 @@ def compare_rings(suite, say=print):
     exe = pysph_python()
     if exe is None:
         return dict(skipped="PySPH is not installed here (set SPHCUT_PYSPH_PYTHON to a Python "
-                            "that has it; README: 'A peer side by side')")
+                            "that has it; docs/performance.md)")
     steps, repeats = STEPS[suite], REPEATS[suite]
     ours, theirs = [], []
     with tempfile.TemporaryDirectory() as tmp:

@@ -2,7 +2,7 @@
 bodies the CPU engine runs (numba-cuda compiles each @njit body into a device function).
 
 Kept apart from the engine so that the kernels can be type-checked and compiled to PTX on a
-machine without a GPU (tests/engine/test_cuda_compile.py). Nothing here touches a device.
+machine without a GPU (tests/engine/test_cuda.py). Nothing here touches a device.
 
 One step is seven launches: cell ids with a histogram, a one-block scan, placement, a per-cell
 insertion sort (so the order inside a cell is the CPU's stable counting sort, run to run), then

@@ -1,10 +1,10 @@
-"""Compile CUDA kernels to PTX on a machine without a GPU (CI, the development machine).
+"""Compile CUDA kernels to PTX on a machine without a GPU (CI, a workstation).
 
 numba-cuda 0.30 asks the current device for its compute capability whenever a kernel calls a
 function (CUDADispatcher.compile_device), which initialises the driver; numba's maintainers hold
 that compile_ptx should not (numba/numba#8387). This is the one place that works around it:
 it answers with a fixed compute capability, and only where no GPU (and no simulator) is present.
-tests/engine/test_cuda_compile.py checks that it still works with the installed numba-cuda.
+tests/engine/test_cuda.py checks that it still works with the installed numba-cuda.
 """
 
 

@@ -5,7 +5,7 @@ An interpolating spline passes through every run's scatter, and with two forces 
 curve of (μ0, q) that scatter decides where on the curve the fit lands. A cubic through a 4 × 4
 grid keeps 6 of its 16 degrees of freedom for the scatter (identifiability test: on five synthetic
 truths it recovers μ0 within 0.03 at 17 rows and 0.056 at 21, where the splines missed by up to
-0.06 and 0.20; README)."""
+0.06 and 0.20; docs/validation.md)."""
 import numpy as np
 
 # exponents (i, j) of μ0^i q^j, all terms of total degree ≤ 2 and ≤ 3

@@ -67,7 +67,7 @@ def make_physics(options: PhysicsOptions):
     image_reaction_i, rates_i, predict_i, correct_i, contact_i).
 
     options.precision is the precision of the pair arithmetic in rates_i only; the integration,
-    the return mapping and the contact (accumulated state) are float64 always (numba-notes §6).
+    the return mapping and the contact (accumulated state) are float64 always.
     """
     from .correction import make_moments_i
     from .ghosts import make_ghost_i, make_image_i

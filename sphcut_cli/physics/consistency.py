@@ -1,6 +1,6 @@
 """The corrected kernel gradient: a moving-least-squares fit with a quadratic basis, exact for
 quadratic fields also at free surfaces, where a linear correction sees the strain of a bent
-plate's edge layer about half a spacing inside it (README "Accuracy")."""
+plate's edge layer about half a spacing inside it (docs/validation.md, the plate)."""
 from numba import njit
 
 

@@ -1,5 +1,5 @@
 """Rigid analytic tool: signed distance and outward normal of a rounded wedge, penalty contact and
-elastic–plastic Coulomb friction with μ(T) (method.md §3). The cutting scene (issue #4) wires these
+elastic–plastic Coulomb friction with μ(T) (method.md §3). The cutting scene wires these
 into the engine; here they are pure functions.
 
 Tool frame: the sharp corner (tip) at the origin, the tool moving along +x. The rake face rises

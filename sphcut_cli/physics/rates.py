@@ -41,7 +41,8 @@ def make_rates_i(ph, options):
         cells per case); mat: material table; num: numerical constants; d: rates out [SI units].
         """
         # Positions, velocities and accumulated state are float64; with precision = "float32"
-        # the pair arithmetic runs in F on differences taken in float64 (numba-notes.md §6).
+        # the pair arithmetic runs in F on differences taken in float64, which keeps the
+        # round-off of two nearby large coordinates out of float32.
         h = F(num[NUM_H])
         alpha, beta = F(num[NUM_ALPHA]), F(num[NUM_BETA])
         as_n, w_dx, xsph = F(num[NUM_AS_N]), F(num[NUM_W_DX]), F(num[NUM_XSPH])

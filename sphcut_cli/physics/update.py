@@ -22,7 +22,7 @@ def make_update_i(ph, options):
 
     @njit(inline="always", cache=True)
     def predict_i(i, s, s0, d, aux, iv, mat, num, dt):
-        """method.md §3: midpoint predictor y½ = yⁿ + ½dt ẏ, then p (linear EOS), c and artificial stress R at y½.
+        """method.md §1: midpoint predictor y½ = yⁿ + ½dt ẏ, then p (linear EOS), c and artificial stress R at y½.
 
         s: state, s0: saved yⁿ, d: last rates, aux: out (p, c, R) [SI]; dt [s].
         """
@@ -47,7 +47,7 @@ def make_update_i(ph, options):
 
     @njit(inline="always", cache=True)
     def correct_i(i, s, s0, d, iv, mat, num, dt):
-        """method.md §3: corrector yⁿ⁺¹ = yⁿ + dt ẏ½, then Eq. (8) radial return and Eq. (7) plastic heat.
+        """method.md §1: corrector yⁿ⁺¹ = yⁿ + dt ẏ½, then Eq. (8) radial return and Eq. (7) plastic heat.
 
         s: state (out), s0: saved yⁿ, d: rates at y½ [SI]; dt [s]. A return that does not converge
         sets RETURN_MAPPING_FAILED in iv[STATUS, i] (reported by the health check). A held

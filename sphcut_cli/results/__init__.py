@@ -1,1 +1,1 @@
-"""Result files: HDF5 per case (the contract in architecture.md), written atomically."""
+"""Result files: HDF5 per case (the contract in the README, "Result files"), written atomically."""

@@ -1,4 +1,4 @@
-"""Nothing a user computed is lost (issue #7): a quick sweep killed with SIGKILL at three random
+"""Nothing a user computed is lost: a quick sweep killed with SIGKILL at three random
 moments and resumed each time ends with every result complete and identical, bit for bit, to an
 uninterrupted sweep's; two sweeps on one directory never run the same point."""
 import os

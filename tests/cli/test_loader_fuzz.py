@@ -1,4 +1,4 @@
-"""The case loader treats its input as data (issue #7): random and mutated TOML/YAML documents
+"""The case loader treats its input as data: random and mutated TOML/YAML documents
 give either a valid case or one CaseError line naming the file, never another exception; YAML
 tags that would construct Python objects are refused; names cannot reach outside --out."""
 import copy

@@ -1,4 +1,4 @@
-"""`sphcut run`: --json shape, exit codes, and the result-file contract (architecture.md)."""
+"""`sphcut run`: --json shape, exit codes, and the result-file contract (README, "Result files")."""
 import json
 
 import h5py

@@ -1,4 +1,4 @@
-"""Run by test_cuda_simulator.py in a fresh process with NUMBA_ENABLE_CUDASIM=1 and
+"""Run by test_cuda.py in a fresh process with NUMBA_ENABLE_CUDASIM=1 and
 NUMBA_DISABLE_JIT=1 (the simulator cannot pass its arrays to compiled @njit bodies): the CUDA
 engine's launches and the CPU engine advance copies of one tiny two-case cut in contact with the
 tool; prints the largest relative difference of every array, in particle-id order, as JSON."""

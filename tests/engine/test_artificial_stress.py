@@ -2,7 +2,7 @@
 pushes on a linear stress field as if the tensile stress were (1 − εc̄) as large, with
 c̄ = Σ f^n x² g / Σ x² g over the rest lattice (g the gradient's weight along the pair: −W'/r
 for the kernel gradient, W for the corrected one, which on a regular lattice inside a body
-reduces to C W Δ). That is the plate's +5 % (issue #3), and it does not fall with resolution."""
+reduces to C W Δ). That is the plate's +5 % with Gray's weight, and it does not fall with resolution."""
 import math
 
 import numpy as np

@@ -1,6 +1,6 @@
-"""The CUDA engine on a machine without a GPU (numba-notes.md §3–4): numba-cuda is the NVIDIA
+"""The CUDA engine on a machine without a GPU: numba-cuda is the NVIDIA
 package, every kernel types and compiles to PTX for sm_90, and in the simulator the kernels
-advance a tiny batched cut, the corrected plate and the heat step exactly as the CPU engine
+advance a tiny batched cut (with either return), the corrected plate and the heat step exactly as the CPU engine
 does."""
 import json
 import os

@@ -2,37 +2,12 @@
 (μ0, q) between grid points play the experiment; the grid around it is simulated in the same
 batch and fitted. Run with -s to see the numbers.
 
-What was found (session 4, development machine; five truths, 17 and 21 rows, this grid):
-- The thrust force carries the information: it rises with μ0 at every q, and with q only up to
-  q ≈ 2.5. The cutting force scatters between neighbouring grid points (σ ≈ 3.4 N/mm about a
-  smooth trend at 17 rows) by about as much as it changes over the whole grid.
-- So the two forces pin a curve, not a point: μ0 nearly constant for q ≥ 2.5 and rising as q
-  falls below it. Given q, μ0 is recovered within 0.05 in 9 of 10 cases (worst +0.084); with q
-  free, the minimum slides along the curve.
-- |μ0 − truth| with q free, for truths (0.62, 2.7), (0.8, 4.6), (0.4, 1.8), (0.55, 5.0),
-  (0.85, 1.5): the paper's surface 0.12, 0.09, 0.10, 0.22, 0.05 at 17 rows and 0.11, 0.01,
-  0.01, 0.06, 0.02 at 21 rows; the weighted fit on force splines 0.02, 0.06, 0.03, 0.02, 0.03 at
-  17 rows and 0.17, 0.03, 0.01, 0.20, 0.05 at 21 rows. Neither is reliably within 0.05.
-- The reported regions held the truth's μ0 in all ten cases: the weighted 68 % region is about
-  ±0.15 wide in μ0, and q spans most of its axis.
-- 13 rows is too coarse: Ft scatters by 1.6–4 N/mm there, and a cut three times longer did not
-  help (μ0 off by 0.2 or more).
-
-Session 5 (same five truths, grid and 17 rows), looking for what would pin the point:
-- A second cutting condition does not: joint fits of 318.5 with 159.25 m/min, and of 159.25,
-  318.5 and 637 m/min (Σχ², RMS of δF̂), leave |μ0 − truth| at 0.00–0.20 (χ²) and 0.02–0.24
-  (δF̂). The contact temperature changes too little with speed for θ^q to separate the q values,
-  and each speed adds its own scatter (σFc 3.4, 3.8, 6.1 N/mm at 318.5, 637, 159.25 m/min).
-- The thermal tool (the cases' default since session 5) gives the same picture over 0.2 mm of
-  cut: paper's surface 0.13, 0.06, 0.10, 0.05, 0.01; weighted 0.01, 0.08, 0.06, 0.03, 0.03. This
-  test pins the adiabatic tool, on which the numbers above were measured, and which is 45 %
-  cheaper in a cut this short.
-
-Session 6: the weighted fit now matches least-squares cubic response surfaces of the forces
-(identify/response.py, 10 terms from the 16 points) instead of interpolating splines, which pass
-through each run's scatter. Same five truths, q free: |μ0 − truth| 0.001, 0.028, 0.014, 0.015,
-0.027 at 17 rows and 0.036, 0.056, 0.016, 0.008, 0.050 at 21 rows; the 68 % region held the
-truth in all ten, and q's region spans most of its axis in all ten (q is not identified)."""
+What the two forces identify, measured over five truths at 17 and 21 rows on this grid, and with a
+second and third cutting speed, is in docs/validation.md ("What the two forces identify"): the
+thrust force carries the information, the two forces pin a curve of (μ0, q) rather than a point,
+μ0 is recovered with q free (the weighted fit on cubic response surfaces, within 0.056 in all ten
+cases) while q's region spans most of its axis. This test pins the adiabatic tool and the 2.8 µm
+edge on which those figures were measured (45 % cheaper than the thermal tool over 0.2 mm)."""
 import numpy as np
 import pytest
 
@@ -45,7 +20,7 @@ from sphcut_cli.results.h5 import read_result
 from sphcut_cli.simulate import run_case
 from tests.conftest import CASES
 
-TRUTH = (0.62, 2.7)   # chosen in session 2, before any of the fits above
+TRUTH = (0.62, 2.7)   # chosen before any of the fits in docs/validation.md
 MU0 = [0.3, 0.5, 0.7, 0.9]
 Q = [1.0, 2.5, 4.0, 5.5]
 TINY = ["workpiece.particles_over_height=17", "workpiece.length_mm=0.8", "cut.length_mm=0.2",

@@ -1,4 +1,4 @@
-"""Sweeps on a real Slurm (issue #9): a one-node slurmctld + slurmd (and munge) started by the
+"""Sweeps on a real Slurm: a one-node slurmctld + slurmd (and munge) started by the
 fixture from tests/slurm/slurm.conf.in, the quick sweep submitted as a job array with the fit as
 a dependent job; the fit must equal a local run's. Skipped, saying why, where Slurm is missing."""
 import json

@@ -78,7 +78,7 @@ def richardson(coarse, medium, fine):
 
 
 if __name__ == "__main__":
-    # the README's convergence figures: `python -m tests.validation.plate_modes` (~2 minutes)
+    # the convergence figures of docs/validation.md: `python -m tests.validation.plate_modes` (~2 minutes)
     from tests.validation.test_gray_2001_plate import (
         T_THEORY, continuum_period, plate_modal_period)
     periods = [plate_modal_period(n) for n in (10, 20, 40)]

@@ -1,5 +1,5 @@
-"""Orthogonal cutting of Ti6Al4V (cases/ti6al4v-quick.toml): forces in the band that validation.md
-gives for these conditions, energy bookkeeping (conservation laws), and each thermal model."""
+"""Orthogonal cutting of Ti6Al4V (cases/ti6al4v-quick.toml): forces in the band that
+docs/validation.md gives for these conditions, energy bookkeeping (conservation laws), and each thermal model."""
 import numpy as np
 import pytest
 
@@ -32,7 +32,7 @@ def test_quick_case_completes_with_forces_in_the_plausible_band(quick):
     case, res, h, _ = quick
     assert res.status == "complete", res.failure_reason
     f = steady_forces(h)
-    # validation.md §4: Ti6Al4V at 0.1 mm depth of cut
+    # docs/validation.md: outside 100–350 N/mm a solver is wrong before any friction tuning
     assert 80.0 <= f["Fc"] <= 350.0
     assert 0.3 <= f["Ft"] / f["Fc"] <= 1.0
 

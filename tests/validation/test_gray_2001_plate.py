@@ -11,7 +11,7 @@ from tests.validation.helpers import run
 from tests.validation.plate_fem import fem_period
 from tests.validation.plate_modes import modal_period
 
-T_THEORY = 0.254  # s, validation.md §1 (plane strain, thin plate)
+T_THEORY = 0.254  # s, docs/validation.md (plane strain, thin plate)
 
 
 def test_theory_period_from_the_formula():
@@ -109,7 +109,7 @@ def test_period_error_falls_with_resolution(period):
 
 def test_tensile_instability_without_artificial_stress_is_detected(tmp_path):
     # on the clamp held at rest: on images the classic plate breaks off at the face instead, which
-    # no health check sees (its particles part, none collapse; README "Accuracy")
+    # no health check sees (its particles part, none collapse; docs/validation.md)
     _, res, _, _ = run(tmp_path, "plate", "plate.tip_speed_fraction=0.05", CLASSIC, HELD,
                        "numerics.artificial_stress.epsilon=0.0", "plate.end_time_s=0.2")
     assert res.status == "failed"

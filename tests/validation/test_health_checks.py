@@ -1,5 +1,5 @@
 """Each health check, provoked the way SPH solid runs are known to fail, reports its own reason
-(check, time, step, particles) and the run keeps its last good state (issue #7). Spacing collapse
+(check, time, step, particles) and the run keeps its last good state. Spacing collapse
 (tensile instability) and tool penetration are provoked in test_gray_2001_plate.py and
 test_cutting.py."""
 import numpy as np
