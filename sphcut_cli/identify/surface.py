@@ -85,6 +85,21 @@ class Optimum:
     # the surface's valley: [q, μ0 minimising δF̂ at that q, δF̂ there] at each query q, what the
     # forces say of μ0 where q is known or poorly identified
     mu0_given_q: list = field(default_factory=list)
+    # the span of each force over the simulated points, [min, max] N/mm: where a measured force
+    # lies outside it, no (μ0, q) of the grid reaches it (a warning says by how much)
+    Fc_span: tuple = ()
+    Ft_span: tuple = ()
+
+
+def out_of_reach(name, values, measured):
+    """A warning when the measured force lies outside the simulated span, else None."""
+    low, high = float(np.min(values)), float(np.max(values))
+    if low <= measured <= high:
+        return None
+    near, side = (high, "above the largest") if measured > high else (low, "below the smallest")
+    return (f"{name}: the measured {measured:g} N/mm is {abs(measured - near):.3g} N/mm "
+            f"({100 * abs(measured - near) / measured:.0f} %) {side} simulated on the grid "
+            f"({low:.4g}–{high:.4g} N/mm): no (μ0, q) of the grid reaches it")
 
 
 def force_scatter(mu0, q, F, valid):
@@ -167,6 +182,9 @@ def fit_surface(mu0, q, Fc, Ft, Fc_exp, Ft_exp, valid=None, query_points=QUERY_P
         warnings.append(f"{(~valid).sum()} grid point(s) excluded: the surface is a "
                         f"Clough–Tocher interpolant of the other {valid.sum()}")
     _, _, err = relative_errors(Fc, Ft, Fc_exp, Ft_exp)
+    spans = tuple((float(F[valid].min()), float(F[valid].max())) for F in (Fc, Ft))
+    warnings += [w for w in (out_of_reach(n, F[valid], e)
+                             for n, F, e in (("Fc", Fc, Fc_exp), ("Ft", Ft, Ft_exp))) if w]
     surface = interpolant(mu0, q, np.where(valid, err, 0.0), valid)
     mq = np.linspace(mu0[0], mu0[-1], query_points)
     qq = np.linspace(q[0], q[-1], query_points)
@@ -202,4 +220,4 @@ def fit_surface(mu0, q, Fc, Ft, Fc_exp, Ft_exp, valid=None, query_points=QUERY_P
                    float(dft), fc, ft, float(mq[i]), float(qq[j]), float(grid[i, j]),
                    float(mu0[si]), float(q[sj]), float(err[si, sj]), kind, warnings,
                    noise, m_int, q_int, *sigma, *weighted, model,
-                   valley(surface, mq, qq, grid)), surface
+                   valley(surface, mq, qq, grid), *spans), surface

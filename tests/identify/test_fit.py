@@ -220,6 +220,11 @@ def test_weighted_fit_warns_when_no_grid_point_reaches_the_measurement():
     assert any(w.startswith("weighted fit: χ²") for w in opt.warnings)
     fine, _ = fit_surface(MU0, Q, Fc, Ft, 180.0, 100.0)
     assert not any(w.startswith("weighted fit") for w in fine.warnings)
+    # and says by how much: 15 N/mm above the largest simulated Ft, by hand
+    assert opt.Ft_span == (pytest.approx(Ft.min()), pytest.approx(Ft.max()))
+    reach = [w for w in opt.warnings if w.startswith("Ft: the measured")]
+    assert len(reach) == 1 and " is 15 N/mm " in reach[0] and "above the largest" in reach[0]
+    assert not any(w.startswith(("Fc: the measured", "Ft: the measured")) for w in fine.warnings)
 
 
 def test_response_surface_holds_a_cubic_exactly_and_falls_back_on_small_grids():
