@@ -13,7 +13,7 @@ from ..physics.contact import lowest_point_offset, tool_geometry
 from ..physics.layout import (
     CP_LAW, CP_MU, CP_MU0, CP_Q, FIXED_TEMPERATURE, FIXED_VELOCITY, IMPX, IMPY, LAW_COULOMB,
     LAW_TEMPERATURE, MAT_RHO0, N_CP, N_TOOL, QTOOL, TOOL_ALPHA, TOOL_ETA, TOOL_GEOMETRY, TOOL_SHARE,
-    TOOL_SPEED, TOOL_X0, TOOL_Y0, WFR,
+    TOOL_SPEED, TOOL_X0, TOOL_Y0, WFR, FNX, FNY, FTX, FTY, T, X, Y,
 )
 from ..engine.health import HealthLimits
 from .common import (
@@ -159,6 +159,13 @@ def _histories(speed):
             return sign * (imp[-1] - i0) / (times[-1] - t0) * 1e-3
         return f
 
+    def on_face(face, force):
+        return lambda st, sel, t, past: contact_by_face(st, sel, t)[face][force]
+
+    faces = {f"{force}_{face}": ("N/mm", on_face(face, force))
+             for face in FACES for force in ("Fc", "Ft")}
+    faces["rake_contact_length_mm"] = ("mm", on_face("rake", "length_mm"))
+    faces["rake_contact_temperature_K"] = ("K", on_face("rake", "T"))
     return {
         "impulse_x": ("N s/m", impulse(IMPX)),
         "impulse_y": ("N s/m", impulse(IMPY)),
@@ -167,4 +174,34 @@ def _histories(speed):
         "tool_work": ("J/m", lambda st, sel, t, past: speed * past["impulse_x"][-1]),
         "friction_work": ("J/m", lambda st, sel, t, past: float(st.cont[WFR, sel].sum())),
         "heat_to_tool": ("J/m", lambda st, sel, t, past: float(st.cont[QTOOL, sel].sum())),
+        **faces,
     }
+
+
+FACES = ("rake", "edge", "flank")
+
+
+def contact_by_face(st, sel, t):
+    """Where the tool force comes from, at this instant: per face (rake above the edge arc, the
+    arc, the flank behind it) the contact force on the workpiece (Fc, Ft in N/mm, signs as the
+    interval forces), and on the rake the contact's length from the arc (mm) and the mean
+    temperature of the particles in contact (K; 0 while none touches)."""
+    tool = st.tool
+    geom = tool[:TOOL_GEOMETRY]
+    trx, try_, tfx, tfy, cx, cy = geom[4], geom[5], geom[6], geom[7], geom[8], geom[9]
+    fx = st.cont[FNX, sel] + st.cont[FTX, sel]
+    fy = st.cont[FNY, sel] + st.cont[FTY, sel]
+    touching = (st.cont[FNX, sel] != 0.0) | (st.cont[FNY, sel] != 0.0)
+    xr = st.s[X, sel] - (tool[TOOL_X0] + tool[TOOL_SPEED] * t) - cx
+    yr = st.s[Y, sel] - tool[TOOL_Y0] - cy
+    along_rake, along_flank = xr * trx + yr * try_, xr * tfx + yr * tfy
+    where = {"rake": along_rake >= 0.0, "flank": along_flank >= 0.0}
+    where["edge"] = ~(where["rake"] | where["flank"])
+    out = {}
+    for face, mask in where.items():
+        m = mask & touching
+        out[face] = dict(Fc=float(fx[m].sum()) * 1e-3, Ft=-float(fy[m].sum()) * 1e-3)
+    rake = where["rake"] & touching
+    out["rake"]["length_mm"] = float(along_rake[rake].max()) * 1e3 if rake.any() else 0.0
+    out["rake"]["T"] = float(st.s[T, sel][rake].mean()) if rake.any() else 0.0
+    return out

@@ -1,5 +1,6 @@
 """Orthogonal cutting of Ti6Al4V (cases/ti6al4v-quick.toml): forces in the band that
-docs/validation.md gives for these conditions, energy bookkeeping (conservation laws), and each thermal model."""
+docs/validation.md gives for these conditions, energy bookkeeping (conservation laws), each
+thermal model, and where on the tool the force comes from."""
 import numpy as np
 import pytest
 
@@ -150,3 +151,21 @@ def test_mass_scaling_buys_a_root_f_time_step_and_keeps_the_heat_books(tmp_path)
                                atol=1e-9 * source[-1])
     rho0 = case.workpiece.material.density_kg_m3
     assert abs(np.median(snaps[-1][1]["rho"]) / rho0 - 1) < 0.01
+
+
+def test_the_faces_share_the_tool_force_and_the_rake_contact_is_measured(quick):
+    # the per-face split is sampled at each row, the force from the impulse over each interval:
+    # over the steady window their means agree within the sampling's scatter
+    case, _, h, _ = quick
+    keep = steady_window(h["time"], steady_start(h["time"], h["Fc"]))
+    for force in ("Fc", "Ft"):
+        sampled = sum(h[f"{force}_{face}"] for face in ("rake", "edge", "flank"))[keep]
+        mean, err = sampled.mean(), sampled.std() / np.sqrt(keep.sum())
+        assert abs(mean - h[force][keep].mean()) < 4 * err + 0.02 * abs(mean), force
+    # on a 0° rake face the normal force is along x: the rake carries most of Fc
+    assert h["Fc_rake"][keep].mean() > 0.5 * h["Fc"][keep].mean()
+    # the chip touches the rake over more than the edge radius and less than five depths of cut
+    length = h["rake_contact_length_mm"][keep].mean()
+    assert case.tool.edge_radius_mm < length < 5 * case.cut.depth_mm
+    t_ref = case.workpiece.material.reference_temperature_K
+    assert (h["rake_contact_temperature_K"][keep] > t_ref).all()
