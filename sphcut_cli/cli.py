@@ -67,7 +67,7 @@ def run(case_file: Path = typer.Argument(..., help="Case file (.toml or .yaml)."
     if print_case:
         sys.stdout.write(case_to_toml(case))
         raise typer.Exit(0)
-    from .errors import Unavailable
+    from .errors import DeviceFailure, Unavailable
     from .simulate import run_case
     try:
         with _progress(as_json) as progress:
@@ -75,6 +75,8 @@ def run(case_file: Path = typer.Argument(..., help="Case file (.toml or .yaml)."
                                checkpoint_every_s=checkpoint_every or None)
     except Unavailable as e:
         _fail(f"{case_file}: {e}", 2)
+    except DeviceFailure as e:
+        _fail(f"{case_file}: {e}", 1)
     failed = [r for r in results if r.status != "complete"]
     if as_json:
         body = results[0].summary() if len(results) == 1 else [r.summary() for r in results]
@@ -148,7 +150,7 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
         _slurm(case, out or Path("results") / case.name, shards, partition, time_limit,
                gpus_per_task, sbatch_option or [], submit, as_json)
         return
-    from .errors import Unavailable
+    from .errors import DeviceFailure, Unavailable
     from .sweep import SweepError, run_sweep
     out = out or Path("results") / case.name
     try:
@@ -158,11 +160,13 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
         with _progress(as_json) as progress:
             results, done, elsewhere = run_sweep(
                 case, out, shard, batch, retry_failed, progress, on_batch=_print_results,
-                on_plan=announce, checkpoint_every_s=checkpoint_every or None)
+                on_plan=announce, checkpoint_every_s=checkpoint_every or None, say=_say)
     except SweepError as e:
         _fail(str(e), 2)
     except Unavailable as e:
         _fail(f"{case_file}: {e}", 2)
+    except DeviceFailure as e:
+        _fail(f"{case_file}: {e}", 1)
     failed = [r for r in results if r.status != "complete"]
     _say(f"sweep {case.name}: {len(results) - len(failed)} complete, {len(failed)} failed, "
          f"{len(done)} skipped (done before)")

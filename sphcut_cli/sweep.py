@@ -131,6 +131,37 @@ def memory_batch_limit(case, share=0.5):
     return max(1, int(share * machine_memory_bytes() // per_point))
 
 
+def runs_on_gpu(case):
+    """True where the case's engine is the CUDA one (named, or "auto" with a GPU present)."""
+    from .engine.cuda import gpu_available
+    return case.numerics.engine == "cuda" or (case.numerics.engine == "auto" and gpu_available())
+
+
+def batch_size(case, n_todo, device_free_bytes=None):
+    """(points per batch, a line saying why the sweep is split, or None): all of n_todo where
+    they fit in half the host's memory and, on a GPU (device_free_bytes given), in the device's
+    free memory; fewer, and the line, where they do not."""
+    from .engine.memory import DEVICE_SHARE, batch_device_bytes, points_that_fit
+    size = min(n_todo, memory_batch_limit(case))
+    if device_free_bytes is None:
+        return size, None
+    from .scenes import build_scene
+    one = build_scene(case, [(case.friction.mu0, case.friction.q)]).state()
+    n_cells = one.grid.cells_per_case
+    fit = points_that_fit(one.n, n_cells, device_free_bytes)
+    if fit < 1:
+        raise SweepError(f"workpiece.particles_over_height: one grid point needs "
+                         f"{batch_device_bytes(one.n, n_cells) / 1e9:.3g} GB of GPU memory, "
+                         f"more than {DEVICE_SHARE:.0%} of the {device_free_bytes / 1e9:.3g} GB "
+                         f"free on the device")
+    if fit >= size:
+        return size, None
+    need = batch_device_bytes(one.n * n_todo, n_cells * n_todo)
+    batches = -(-n_todo // fit)
+    return fit, (f"sweep: {n_todo} points need {need / 1e9:.3g} GB of GPU memory, "
+                 f"{device_free_bytes / 1e9:.3g} GB are free: {batches} batches of up to {fit}")
+
+
 @contextmanager
 def point_locks(out_dir, case, points):
     """Hold the lock of each point that no other process holds; yields (held, busy), busy being
@@ -160,9 +191,11 @@ def point_locks(out_dir, case, points):
 
 
 def run_sweep(case, out_dir, shard=None, batch=0, retry_failed=False, progress=None,
-              plots=True, on_batch=None, on_plan=None, checkpoint_every_s=300.0):
+              plots=True, on_batch=None, on_plan=None, checkpoint_every_s=300.0, say=None,
+              device_free_bytes=None):
     """Run the points of this shard not yet done, `batch` at a time (0: all in one batch, or as
-    many as fit in half the machine's memory),
+    many as fit in half the machine's memory and, on a GPU, in the device's free memory:
+    device_free_bytes, read from the device when None; say(line) hears why a sweep is split),
     checkpointing each batch every checkpoint_every_s of wall time (None: never).
     Returns (CaseResults of the points run now, {index: status} of those skipped, {index: who}
     of those another process was running)."""
@@ -176,7 +209,15 @@ def run_sweep(case, out_dir, shard=None, batch=0, retry_failed=False, progress=N
     if on_plan is not None:
         on_plan(todo, done)
     write_manifest(out_dir, case, digest, points)
-    size = batch if batch > 0 else min(len(todo), memory_batch_limit(case))
+    if batch > 0:
+        size = batch
+    else:
+        if device_free_bytes is None and todo and runs_on_gpu(case):
+            from .engine.memory import device_free_bytes as free
+            device_free_bytes = free()
+        size, why = batch_size(case, len(todo), device_free_bytes)
+        if why is not None and say is not None:
+            say(why)
     results, elsewhere = [], {}
     for start in range(0, len(todo), max(size, 1)):
         with point_locks(out_dir, case, todo[start:start + size]) as (held, busy):

@@ -7,7 +7,9 @@ not a GPU; building a CudaEngine needs a GPU (or the simulator).
 """
 import numpy as np
 
-from ..errors import Unavailable
+from contextlib import contextmanager
+
+from ..errors import DeviceFailure, Unavailable
 from ..physics.build import PhysicsOptions
 
 BLOCK = 128
@@ -23,6 +25,18 @@ def gpu_available():
         return bool(cuda.is_available())
     except Exception:   # a broken driver is "no GPU" for engine = "auto"
         return False
+
+
+@contextmanager
+def device_errors(what, n_particles):
+    """A CUDA driver error (out of memory, a failed launch) as one DeviceFailure line."""
+    from numba.cuda.cudadrv.error import CudaDriverError
+    try:
+        yield
+    except CudaDriverError as e:
+        raise DeviceFailure(f"CUDA engine: {what} failed for a batch of {n_particles} "
+                            f"particles: {e}; the batch's points are left to resume (run the "
+                            f"sweep again, with --batch smaller)") from None
 
 
 class CudaEngine:
@@ -45,6 +59,10 @@ class CudaEngine:
         self._derived = make_cpu_kernels(options)[-1]
 
     def prepare(self, state):
+        with device_errors("allocating the state", state.n):
+            self._allocate(state)
+
+    def _allocate(self, state):
         from numba import cuda
         g = state.grid
         n_cells = g.cells_per_case * g.n_cases
@@ -62,6 +80,10 @@ class CudaEngine:
 
     def step(self, state, dt, t=0.0):
         """One predictor–corrector step of every case, then the contact at t + dt (as the CPU)."""
+        with device_errors(f"a step at t = {t:.6g} s", state.n):
+            self._step(state, dt, t)
+
+    def _step(self, state, dt, t):
         k, D, S = self.k, self.dev, self.spare
         nb, b = self.blocks, BLOCK
         k.cells[nb, b](D["s"], D["iv"], self.gf, self.gi, self.count)
@@ -90,9 +112,9 @@ class CudaEngine:
 
     def host(self, state):
         """Copy the device state into the host State (output rows only) and return it."""
-        for name in RETURNED:
-            host = getattr(state, name)
-            self.dev[name].copy_to_host(host)
+        with device_errors("copying the state back", state.n):
+            for name in RETURNED:
+                self.dev[name].copy_to_host(getattr(state, name))
         return state
 
     def derived(self, state):
