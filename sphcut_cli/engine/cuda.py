@@ -30,7 +30,10 @@ def gpu_available():
 @contextmanager
 def device_errors(what, n_particles):
     """A CUDA driver error (out of memory, a failed launch) as one DeviceFailure line."""
-    from numba.cuda.cudadrv.error import CudaDriverError
+    try:
+        from numba.cuda.cudadrv.error import CudaDriverError
+    except ImportError:   # the simulator has no driver, and no driver errors
+        CudaDriverError = ()
     try:
         yield
     except CudaDriverError as e:
