@@ -9,7 +9,8 @@ h1 < h2 < h3 with values f1, f2, f3 give the apparent order p from
 
 solved by fixed-point iteration; then f_ext = (r21^p f1 − f2)/(r21^p − 1) and the fine-grid
 convergence index GCI = 1.25 |f1 − f2|/|f1| / (r21^p − 1), an uncertainty band of about 95 %.
-Where the differences change sign (s < 0, oscillatory) or p does not settle in (0, P_MAX], the
+Where the differences change sign (s < 0, oscillatory), shrink faster under coarsening than any
+positive order allows (they grow as the spacing falls), or p does not settle in (0, P_MAX], the
 order is not asymptotic and no extrapolation is claimed: the finest value stands, with the spread
 of the three as its uncertainty.
 """
@@ -48,7 +49,10 @@ def richardson(h, f, tol=1e-10, max_iter=200):
                 p = new
                 break
             p = new
-        ok = 0 < p <= P_MAX
+        # the absolute value above also "solves" differences that grow under refinement: keep p
+        # only where f = f_ext + C h^p really gives the measured ratio of differences
+        model = r21 ** p * (r32 ** p - 1.0) / (r21 ** p - 1.0) if p > 0 else math.nan
+        ok = 0 < p <= P_MAX and abs(model - e32 / e21) <= 1e-6 * abs(e32 / e21)
     if ok:
         ext = (r21 ** p * f1 - f2) / (r21 ** p - 1)
         unc = FACTOR_OF_SAFETY * abs(f1 - f2) / (r21 ** p - 1)

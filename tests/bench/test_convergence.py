@@ -6,7 +6,7 @@ import pytest
 from sphcut_cli.bench.convergence import first_within_5_percent, richardson
 
 ROWS = [17, 21, 29, 41]                      # the cut's refinement: uneven ratios
-DX = [0.1e-3 * 3 / r for r in ROWS]          # 0.3 mm of workpiece over that many rows
+DX = [0.3e-3 / (r - 1) for r in ROWS]        # 0.3 mm of workpiece over that many rows
 
 
 @pytest.mark.parametrize("p", [0.7, 1.0, 2.0])
@@ -34,5 +34,13 @@ def test_oscillating_values_claim_no_order():
 def test_coarsest_spacing_within_5_percent_of_the_limit():
     f = [100.0 + 4e5 * h for h in DX]         # p = 1, limit 100
     c = richardson(DX, f)
-    # by hand: 4e5 h ≤ 5 ⇔ h ≤ 12.5 µm ⇔ rows ≥ 24: 29 and 41 rows are within, 21 is not
+    # by hand: 4e5 h ≤ 5 ⇔ h ≤ 12.5 µm ⇔ rows ≥ 25: 29 and 41 rows are within, 21 is not
     assert first_within_5_percent(DX, f, c) == pytest.approx(DX[2])
+
+
+def test_differences_that_grow_under_refinement_claim_no_order():
+    # 17, 21, 29 rows: 178.0, 175.1, 164.3 N/mm. For f = f∞ + C h^p, p > 0, the ratio of the
+    # differences (f21 − f17)/(f29 − f21) is at least ln(20/16)/ln(28/20) = 0.66; here 0.27
+    c = richardson(DX[:3], [178.0, 175.1, 164.3])
+    assert not c.asymptotic and math.isnan(c.order)
+    assert c.extrapolated == 164.3 and c.uncertainty == pytest.approx(13.7)
