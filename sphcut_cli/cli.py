@@ -93,8 +93,9 @@ def _print_results(results):
         if r.forces:
             f = r.forces
             err.print(f"  steady forces (t > {f['window_start_s'] * 1e6:.3g} µs): "
-                      f"Fc = {f['Fc']:.1f} ± {f['Fc_std']:.1f} N/mm, "
-                      f"Ft = {f['Ft']:.1f} ± {f['Ft_std']:.1f} N/mm",
+                      f"Fc = {f['Fc']:.1f} ± {f['Fc_sem']:.1f} N/mm, "
+                      f"Ft = {f['Ft']:.1f} ± {f['Ft_sem']:.1f} N/mm (± the mean's standard "
+                      f"error; the signal scatters by {f['Fc_std']:.1f}, {f['Ft_std']:.1f})",
                       markup=False, highlight=False, soft_wrap=True)
         if r.failure_reason:
             err.print(f"  failed: {r.failure_reason}", markup=False, highlight=False,

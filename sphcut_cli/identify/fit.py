@@ -69,6 +69,7 @@ def fit_directory(result_dir, query_points=QUERY_POINTS):
         Fc[i, j], Ft[i, j], valid[i, j] = f["Fc"], f["Ft"], True
         dfc, dft, df = relative_errors(f["Fc"], f["Ft"], Fc_exp, Ft_exp)
         table.append(dict(row, Fc=f["Fc"], Ft=f["Ft"], Fc_std=f["Fc_std"], Ft_std=f["Ft_std"],
+                          Fc_sem=f["Fc_sem"], Ft_sem=f["Ft_sem"],
                           err_Fc=float(dfc), err_Ft=float(dft), err_F=float(df),
                           window_start_s=f["window_start_s"], window_end_s=f["window_end_s"],
                           window=f["window"]))

@@ -3,6 +3,7 @@ import numpy as np
 
 SETTLE_FRACTION = 0.3   # the paper's forces settle after about 30 % of the cut
 CONTACT_FRACTION = 0.8  # contact is established once Fc reaches this share of its late mean
+BLOCKS = 5              # the steady window's blocks for the standard error of its mean
 
 
 def steady_start(time, Fc, settle_fraction=SETTLE_FRACTION):
@@ -25,9 +26,11 @@ def steady_window(time, start_s):
 
 
 def steady_forces(history, start_s=None):
-    """Time-weighted means of Fc and Ft (N/mm) over the steady window (from start_s, or detected)
-    and their standard deviations across rows; rows are interval averages, so each is weighted
-    by its interval."""
+    """Time-weighted means of Fc and Ft (N/mm) over the steady window (from start_s, or detected),
+    their standard deviations across rows (the signal's scatter), and the standard error of each
+    mean by batch means (Fc_sem, Ft_sem: the window cut into BLOCKS equal parts, the spread of
+    their means over √BLOCKS; neighbouring rows are correlated, so the scatter over √rows would
+    understate it). Rows are interval averages, so each is weighted by its interval."""
     t = np.asarray(history["time"], dtype=float)
     detected = start_s is None
     if detected:
@@ -42,4 +45,15 @@ def steady_forces(history, start_s=None):
         mean = float((w * v).sum())
         out[name] = mean
         out[f"{name}_std"] = float(np.sqrt((w * (v - mean) ** 2).sum()))
+        out[f"{name}_sem"] = batch_means_error(v, dt[keep])
     return out
+
+
+def batch_means_error(values, weights, blocks=BLOCKS):
+    """Standard error of the weighted mean of values by batch means [their unit]; 0 where the
+    window has fewer rows than blocks."""
+    if len(values) < blocks:
+        return 0.0
+    parts = np.array_split(np.arange(len(values)), blocks)
+    means = np.array([np.average(values[k], weights=weights[k]) for k in parts])
+    return float(means.std(ddof=1) / np.sqrt(blocks))

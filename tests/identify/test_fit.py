@@ -238,3 +238,12 @@ def test_response_surface_holds_a_cubic_exactly_and_falls_back_on_small_grids():
     # 3 × 3: a quadratic (6 terms, 3 to spare); 2 × 5: nothing
     assert degree_for(MU0[:3], Q[:3], np.ones((3, 3), bool)) == 2
     assert degree_for(MU0[:2], Q, np.ones((2, 5), bool)) is None
+
+
+def test_batch_means_error_of_independent_blocks_is_the_textbook_one():
+    from sphcut_cli.identify.steady import batch_means_error
+    # five blocks of four equal-weight rows whose block means are 1, 2, 3, 4, 5: their standard
+    # deviation √2.5 over √5, by hand 0.7071
+    v = np.repeat([1.0, 2.0, 3.0, 4.0, 5.0], 4) + np.tile([-0.1, 0.1, -0.2, 0.2], 5)
+    assert batch_means_error(v, np.ones_like(v)) == pytest.approx(np.sqrt(2.5 / 5), rel=1e-12)
+    assert batch_means_error(v[:3], np.ones(3)) == 0.0
