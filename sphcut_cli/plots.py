@@ -3,6 +3,8 @@
 Figs. 5–7. Reads result files only; knows nothing of the engine."""
 from pathlib import Path
 
+import numpy as np
+
 from .results.h5 import read_result
 
 FIELD_LABELS = {"eps_pl": ("equivalent plastic strain", "1", "viridis"),
@@ -53,8 +55,12 @@ def field_plot(path, out, names=("eps_pl", "T"), snapshots=None):
         return None
     fig, axes = plt.subplots(len(snapshots), len(names), squeeze=False, dpi=110,
                              figsize=(5.0 * len(names), 2.6 * len(snapshots)))
+    # a failed run's last snapshot is the state that failed: frame what is still finite in it
     last = snaps[snapshots[-1]][1]
-    lim = (last["x"].min(), last["x"].max(), last["y"].min(), last["y"].max())
+    ok = np.isfinite(last["x"]) & np.isfinite(last["y"])
+    if not ok.any():
+        last, ok = snaps[snapshots[0]][1], np.ones(len(snaps[snapshots[0]][1]["x"]), bool)
+    lim = (last["x"][ok].min(), last["x"][ok].max(), last["y"][ok].min(), last["y"][ok].max())
     for row, k in enumerate(snapshots):
         t, f = snaps[k]
         for col, name in enumerate(names):

@@ -39,3 +39,8 @@ def test_provoked_failure_is_reported_by_its_own_check(tmp_path, check):
         t_good, good = snaps[-2]
         assert t_good < t_fail and t_good == history["time"][-2]
         assert all(np.isfinite(v).all() for v in good.values())
+    if check == "non_finite":   # the failed state's plot frames what is still finite
+        from sphcut_cli.plots import field_plot
+        assert not np.isfinite(snaps[-1][1]["x"]).all()
+        png = field_plot(res.path, tmp_path / "fields.png")
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
