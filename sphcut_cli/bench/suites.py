@@ -93,8 +93,7 @@ def _stability(plate_end, cut_len, cut_rows, wp_len):
 SUITES = {
     # seconds in a process whose kernels are compiled already: one run of each kind
     "tiny": Suite(speed_rows=[13], speed_seconds=0.05,
-                  accuracy=[r for r in _accuracy([6], 0.25, [20e-6], 0.02, [13], 17, 0.7,
-                                                 [13])
+                  accuracy=[r for r in _accuracy([6], 0.25, [20e-6], 0.02, [13], 17, 0.7)
                             if "fp32" not in r.label and "adiabatic" not in r.label
                             and "x100" not in r.label and "tool" not in r.label],
                   stability=[r for r in _stability(0.01, 0.02, 13, 0.7)

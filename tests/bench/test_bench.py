@@ -33,13 +33,12 @@ def test_tiny_bench_writes_json_and_charts(tmp_path):
     assert 0.0 < acc["heat dx=20um"]["error"] < 0.3
     assert acc["cut rows=17 (reference)"]["error"] == 0.0
     assert math.isfinite(acc["cut rows=13 mass x10"]["error"])
-    # the reproduction switch's run, and the forces against dx: two spacings, no extrapolation
-    assert acc["cut rows=13 reference norm"]["status"] == "complete"
+    # the forces against dx: two spacings, no extrapolation
     conv = body["convergence"]
     assert conv["measured"]["Fc"] == 157.5 and conv["measured"]["Ft_uncertainty"] == 5.1
     assert conv["norms"]["correct"]["rows"] == [17, 13]
     assert conv["norms"]["correct"]["dx_m"][0] == pytest.approx(0.3e-3 / 16)
-    assert conv["norms"]["reference_solver"]["rows"] == [13]
+    assert "reference_solver" not in conv["norms"]      # the tiny suite runs the default only
     assert "extrapolated" not in conv["norms"]["correct"]["Fc"]
     assert any(a.get("pareto") for a in body["accuracy"])
     stab = {s["label"]: s for s in body["stability"]}
