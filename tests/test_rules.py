@@ -56,10 +56,12 @@ ROOT = PKG.parent
 PRODUCT = sorted([ROOT / "README.md", ROOT / "Makefile", *(ROOT / "docs").glob("*.md"),
                   *PKG.rglob("*.py"), *(ROOT / "tests").rglob("*.py"), *(ROOT / "scripts").glob("*"),
                   *(ROOT / "cases").rglob("*.toml")])
-PRODUCT = [p for p in PRODUCT if p.is_file() and p.name != "test_rules.py"]
-# words about how the product was made, not what it is
-HISTORY = re.compile(r"\bsessions?\b|development machine|\bissue #?\d|\(#\d+\)|\.\./shared",
-                     re.IGNORECASE)
+PRODUCT = [p for p in PRODUCT if p.is_file()]
+# words about how the product was made rather than what it is: work periods, the machine it was
+# built on, tracker numbers, the makers' folder outside the repository (spelled with classes so
+# that this file does not hold them)
+HISTORY = re.compile(r"\bs[e]ssions?\b|d[e]velopment m[a]chine|\bi[s]sue #?\d|\(#\d+\)|"
+                     r"\.\./s[h]ared", re.IGNORECASE)
 
 
 @pytest.mark.parametrize("path", PRODUCT, ids=lambda p: str(p.relative_to(ROOT)))

@@ -159,8 +159,15 @@ def _histories(speed):
             return sign * (imp[-1] - i0) / (times[-1] - t0) * 1e-3
         return f
 
+    last = {}   # the row's split, computed once for its eight histories
+
     def on_face(face, force):
-        return lambda st, sel, t, past: contact_by_face(st, sel, t)[face][force]
+        def f(st, sel, t, past):
+            key = (t, int(sel[0]), len(sel))
+            if last.get("key") != key:
+                last.update(key=key, split=contact_by_face(st, sel, t))
+            return last["split"][face][force]
+        return f
 
     faces = {f"{force}_{face}": ("N/mm", on_face(face, force))
              for face in FACES for force in ("Fc", "Ft")}
