@@ -8,7 +8,7 @@ from . import __version__
 from .case.load import case_to_toml, simulated_toml
 from .engine import stepper
 from .engine.health import paired_particles
-from .identify.steady import steady_forces
+from .identify.steady import steady_enough, steady_forces
 from .physics.layout import EPS, M, MAT, MAT_CP, PID, QHELD, RHO, T, VX, VY, WPL, X, Y
 from .results.h5 import case_hash, write_result
 from .results.xdmf import write_xdmf
@@ -62,13 +62,14 @@ class CaseResult:
 
 
 def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
-             checkpoint_every_s=None):
+             checkpoint_every_s=None, stop_when_steady=False):
     """Run every case of the scene's batch — for a cut, the grid points [(μ0, q), …] (default:
     the case's own friction) — and write one result file each (HDF5, its XDMF index and, for a
     cut, PNG plots), named names[c] (default: the case name); return CaseResults.
 
     checkpoint_every_s: save a checkpoint of the batch at this wall-clock interval and resume
-    from one left by a killed run (None: neither)."""
+    from one left by a killed run (None: neither). stop_when_steady: end each cut once its
+    forces are steady, where the case's cut.stop_when_steady does not say otherwise."""
     scene = build_scene(case, points)
     engine = make_engine(case.numerics.engine, scene.options)
     state = scene.state()
@@ -131,9 +132,10 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
         path, key = checkpoint_path(out_dir, case_hash(simulated_toml(case)), names_out)
         checkpoint = Checkpointer(path, key, checkpoint_every_s,
                                   *_job_codec(rows, snaps, heat0, last_good))
+    stop = steady_stop(case, rows, stop_when_steady)
     stats = stepper.run(engine, state, scene.dt, scene.n_steps, n_rows, observe, scene.dx,
                         limits=scene.limits, progress=progress, on_failure=on_failure,
-                        checkpoint=checkpoint)
+                        checkpoint=checkpoint, stop=stop)
     units = {"time": "s", "kinetic_energy": "J/m", "internal_energy": "J/m",
              "plastic_work": "J/m", "heat": "J/m", "paired_particles": "1",
              "heat_to_boundary": "J/m"}
@@ -147,10 +149,12 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
         name = names_out[c]
         path = Path(out_dir) / f"{name}.h5"
         reason = run_c.failure.reason() if run_c.failure else ""
+        n_steps = run_c.stopped_at_step if run_c.stopped_at_step is not None else stats.n_steps
         pps = stats.particle_steps_per_s
         attrs = dict(sphcut_version=__version__, case_toml=toml_text, case_hash=digest,
                      engine=engine.name, precision=case.numerics.precision, status=run_c.status,
-                     failure_reason=reason, n_particles=int(counts[c]), n_steps=stats.n_steps,
+                     failure_reason=reason, n_particles=int(counts[c]), n_steps=n_steps,
+                     stopped_when_steady=run_c.stopped_at_step is not None,
                      resumed_at_step=stats.resumed_at_step,
                      dt_s=scene.dt, wall_time_s=stats.wall_time_s, particle_steps_per_s=pps,
                      **params)
@@ -166,11 +170,28 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
             named = case.experiment.steady_start_us if case.experiment else None
             forces = steady_forces(rows[c], None if named is None else named * 1e-6)
         results.append(CaseResult(name, path, run_c.status, reason, int(counts[c]),
-                                  stats.n_steps, scene.dt, stats.wall_time_s, pps, params,
+                                  n_steps, scene.dt, stats.wall_time_s, pps, params,
                                   forces))
     if checkpoint is not None:
         checkpoint.remove()
     return results
+
+
+def steady_stop(case, rows, default):
+    """stop(c) for the time loop: True once cut c's forces are steady (None: the case does not
+    stop early)."""
+    if case.scene != "orthogonal_cut":
+        return None
+    cut = case.cut
+    if not (default if cut.stop_when_steady is None else cut.stop_when_steady):
+        return None
+    named = case.experiment.steady_start_us if case.experiment else None
+    start = None if named is None else named * 1e-6
+    speed = cut.speed_m_per_min / 60.0
+
+    def stop(c):
+        return steady_enough(rows[c], speed, cut.steady_window_mm, cut.steady_tolerance, start)
+    return stop
 
 
 def _job_codec(rows, snaps, heat0, last_good):

@@ -234,7 +234,8 @@ def run_sweep(case, out_dir, shard=None, batch=0, retry_failed=False, progress=N
             names = [Path(p.file_name(case.name)).stem for p in chunk]
             batch_results = run_case(case, out_dir, progress=progress, plots=plots,
                                      points=[(p.mu0, p.q) for p in chunk], names=names,
-                                     checkpoint_every_s=checkpoint_every_s)
+                                     checkpoint_every_s=checkpoint_every_s,
+                                     stop_when_steady=True)
         results.extend(batch_results)
         write_manifest(out_dir, case, digest, points)
         if on_batch is not None:

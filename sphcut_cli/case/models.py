@@ -76,6 +76,12 @@ class Cut(Section):
     speed_m_per_min: Positive
     depth_mm: Positive
     length_mm: Positive
+    # end a cut once its forces are steady (identify.steady.steady_enough: a steady window of at
+    # least steady_window_mm whose halves' means agree, and whose mean's standard error is,
+    # within steady_tolerance of it); unset: on in `sweep`, off in `run`
+    stop_when_steady: Optional[bool] = None
+    steady_window_mm: Positive = 0.25
+    steady_tolerance: Annotated[float, Field(gt=0, lt=1)] = 0.03
 
 
 class Friction(Section):
@@ -170,6 +176,9 @@ class Numerics(Section):
     # particles closer than 0.3 dx: stop the run (true) or count them in the `paired_particles`
     # history (false); unset: the scene's default (false for cutting, true elsewhere)
     stop_on_pairing: Optional[bool] = None
+    # the neighbour lists' skin, in lattice spacings: lists hold the pairs within 2h + skin and are
+    # rebuilt when a particle has moved half the skin since (0: rebuilt every step)
+    neighbour_skin_over_dx: Annotated[float, Field(ge=0, le=2.0)] = 0.2
 
 
 

@@ -1,4 +1,5 @@
-"""CPU engine: thin numba prange launchers over the shared per-particle physics bodies."""
+"""CPU engine: the step schedule (engine.schedule) as numba prange loops over the shared
+per-particle physics bodies."""
 from functools import lru_cache
 
 import numpy as np
@@ -9,56 +10,23 @@ from ..physics.layout import (
     M, MAT, MAT_G, MAT_K, MAT_MECHANICAL, MAT_RHO0, RHO, SXX, SXY, SYY, SZZ,
 )
 from . import neighbours
+from .neighbour_lists import NeighbourLists
+from .schedule import (
+    REORDERED, Primitive, all_passes, build_loop, rebuild_schedule, step_schedule,
+)
 
+# No fastmath: its contraction and reciprocals (1.2× on the rates) change the round-off, and
+# with it the realisation of the under-resolved chip, which the CUDA engine, compiled without
+# them, would then not share.
 OPTS = dict(parallel=True, cache=False, error_model="numpy", boundscheck=False)
 
 
 @lru_cache(maxsize=None)
 def make_cpu_kernels(options: PhysicsOptions):
+    """{pass name: compiled prange loop} for one physics build, plus "derived"."""
     ph = make_physics(options)
-    predict_i, rates_i, correct_i, contact_i = ph.predict_i, ph.rates_i, ph.correct_i, ph.contact_i
-    moments_i, ghost_i = ph.moments_i, ph.ghost_i
-    image_velocity_i, image_reaction_i = ph.image_velocity_i, ph.image_reaction_i
-
-    @njit(**OPTS)
-    def predict(s, s0, d, aux, iv, mat, num, dt):
-        for i in prange(s.shape[1]):
-            predict_i(i, s, s0, d, aux, iv, mat, num, dt)
-
-    @njit(**OPTS)
-    def moments(s, aux, iv, start, grid, mat, num):
-        for i in prange(s.shape[1]):
-            moments_i(i, s, aux, iv, start, grid, mat, num)
-
-    @njit(**OPTS)
-    def ghosts(s, aux, iv, where):
-        for i in prange(s.shape[1]):
-            ghost_i(i, s, aux, iv, where)
-
-    @njit(**OPTS)
-    def image_velocities(s, iv, where):
-        for i in prange(s.shape[1]):
-            image_velocity_i(i, s, iv, where)
-
-    @njit(**OPTS)
-    def image_reactions(s, d, aux, iv, where):
-        for i in prange(s.shape[1]):
-            image_reaction_i(i, s, d, aux, iv, where)
-
-    @njit(**OPTS)
-    def rates(s, aux, cont, iv, start, grid, mat, num, d):
-        for i in prange(s.shape[1]):
-            rates_i(i, s, aux, cont, iv, start, grid, mat, num, d)
-
-    @njit(**OPTS)
-    def correct(s, s0, d, iv, mat, num, dt):
-        for i in prange(s.shape[1]):
-            correct_i(i, s, s0, d, iv, mat, num, dt)
-
-    @njit(**OPTS)
-    def contact(s, cont, iv, mat, tool, cases, t, dt):
-        for i in prange(s.shape[1]):
-            contact_i(i, s, cont, iv, mat, tool, cases, t, dt)
+    loops = {name: njit(**OPTS)(build_loop(p, "cpu", ph, {"prange": prange}))
+             for name, p in all_passes(options).items()}
 
     elastic_energy_density, pressure, von_mises = (ph.elastic_energy_density, ph.pressure,
                                                    ph.von_mises)
@@ -77,8 +45,8 @@ def make_cpu_kernels(options: PhysicsOptions):
             out[2, i] = s[M, i] / s[RHO, i] * elastic_energy_density(
                 p, mat[m, MAT_K], s[SXX, i], s[SXY, i], s[SYY, i], s[SZZ, i], mat[m, MAT_G])
 
-    return (predict, moments, ghosts, image_velocities, image_reactions, rates, correct, contact,
-            derived)
+    loops["derived"] = derived
+    return loops
 
 
 class CpuEngine:
@@ -88,48 +56,91 @@ class CpuEngine:
 
     def __init__(self, options: PhysicsOptions):
         self.options = options
-        (self.predict, self.moments, self.ghosts, self.image_velocities, self.image_reactions,
-         self.rates, self.correct, self.contact, self._derived) = make_cpu_kernels(options)
+        self.loops = make_cpu_kernels(options)
+        self.schedule = step_schedule(options)
+        self.rebuild_steps = rebuild_schedule(options)
+        self.pass_time = None   # {pass: seconds} when profiling (see profile())
 
     def prepare(self, state):
-        n, g = state.n, state.grid
-        self.gi, self.gf = g.int_params(), g.float_params()
-        self.start = np.zeros(g.cells_per_case * g.n_cases + 1, dtype=np.int64)
-        self.cursor = np.zeros(g.cells_per_case * g.n_cases, dtype=np.int64)
-        self.perm = np.zeros(n, dtype=np.int64)
-        self.where = np.zeros(n, dtype=np.int64)
-        self.spare = {k: np.empty_like(getattr(state, k)) for k in ("s", "d", "cont", "iv")}
+        self.lists = NeighbourLists.for_state(state)
+        n, g = state.n, self.lists.grid
+        self.arrays = dict(
+            start=np.zeros(g.cells_per_case * g.n_cases + 1, dtype=np.int64),
+            cursor=np.zeros(g.cells_per_case * g.n_cases, dtype=np.int64),
+            perm=np.zeros(n, dtype=np.int64), where=np.zeros(n, dtype=np.int64),
+            count=np.zeros(n, dtype=np.int64), nstart=np.zeros(n + 1, dtype=np.int64),
+            nlist=np.zeros(self.lists.initial_capacity(n), dtype=np.int64),
+            xref=np.zeros((2, n)), grid=g.int_params(), gf=g.float_params())
+        self.spare = {k: np.empty_like(getattr(state, k)) for k in REORDERED}
+        self.due = True
 
-    def sort(self, state):
-        neighbours.assign_cells(state.s, state.iv, self.gf, self.gi)
-        neighbours.counting_sort(state.iv, self.start, self.perm, self.cursor)
-        for k, buf in self.spare.items():
-            cur = getattr(state, k)
-            neighbours.reorder(cur, self.perm, buf)
-            setattr(state, k, buf)
-            self.spare[k] = cur
-        if self.options.mirror_ghosts or self.options.image_ghosts:
-            neighbours.index_by_id(state.iv, self.where)
+    def _args(self, state, names, dt, t):
+        a = self.arrays
+        scalars = dict(dt=dt, t_end=t + dt, r2list=self.lists.r2list)
+        return [scalars[k] if k in scalars else a[k] if k in a else getattr(state, k)
+                for k in names]
+
+    def _run(self, item, state, dt, t):
+        if isinstance(item, Primitive):
+            getattr(self, item.name)(state, dt, t)
+        else:
+            self.loops[item.name](*self._args(state, item.args, dt, t))
 
     def step(self, state, dt, t=0.0):
         """One midpoint predictor–corrector step from t to t + dt of every case in the batch,
         then the tool contact at t + dt (its forces act in the next step)."""
-        self.sort(state)
-        self.predict(state.s, state.s0, state.d, state.aux, state.iv, state.mat, state.num, dt)
-        if self.options.gradient_correction:
-            self.moments(state.s, state.aux, state.iv, self.start, self.gi, state.mat, state.num)
-        if self.options.mirror_ghosts:
-            self.ghosts(state.s, state.aux, state.iv, self.where)
-        if self.options.image_ghosts:
-            self.image_velocities(state.s, state.iv, self.where)
-        self.rates(state.s, state.aux, state.cont, state.iv, self.start, self.gi, state.mat,
-                   state.num, state.d)
-        if self.options.image_ghosts:
-            self.image_reactions(state.s, state.d, state.aux, state.iv, self.where)
-        self.correct(state.s, state.s0, state.d, state.iv, state.mat, state.num, dt)
-        if self.options.contact:
-            self.contact(state.s, state.cont, state.iv, state.mat, state.tool, state.cases,
-                         t + dt, dt)
+        for item in self.schedule:
+            if self.pass_time is None:
+                self._run(item, state, dt, t)
+            else:
+                self._timed(item, state, dt, t)
+
+    def rates_at(self, state):
+        """The rates of the current state (state.d): the step's passes up to the corrector,
+        with dt = 0 (the state itself is not advanced)."""
+        for item in self.schedule:
+            if item.name == "correct":
+                break
+            self._run(item, state, 0.0, 0.0)
+
+    def rebuild(self, state, dt, t):
+        a = self.arrays
+        if not self.due:
+            self.due = self.lists.drifted(neighbours.max_drift2(state.s, a["xref"]))
+        if self.due:
+            for item in self.rebuild_steps:
+                self._run(item, state, dt, t) if self.pass_time is None else \
+                    self._timed(item, state, dt, t)
+            self.lists.rebuilt()
+            self.due = False
+
+    def sort_by_cell(self, state, dt, t):
+        a = self.arrays
+        neighbours.assign_cells(state.s, state.iv, a["gf"], a["grid"])
+        neighbours.counting_sort(state.iv, a["start"], a["perm"], a["cursor"])
+        for k, buf in self.spare.items():
+            cur = getattr(state, k)
+            neighbours.reorder(cur, a["perm"], buf)
+            setattr(state, k, buf)
+            self.spare[k] = cur
+
+    def neighbour_starts(self, state, dt, t):
+        a = self.arrays
+        total = neighbours.prefix_sum(a["count"], a["nstart"])
+        if total > a["nlist"].shape[0]:
+            a["nlist"] = np.zeros(self.lists.grown_capacity(total), dtype=np.int64)
+
+    def _timed(self, item, state, dt, t):
+        import time
+        t0 = time.perf_counter()
+        self._run(item, state, dt, t)
+        if item.name != "rebuild":   # its parts are timed on their own
+            self.pass_time[item.name] = (self.pass_time.get(item.name, 0.0)
+                                         + time.perf_counter() - t0)
+
+    def profile(self, on=True):
+        """Time each pass of the following steps into self.pass_time {name: s} (or stop)."""
+        self.pass_time = {} if on else None
 
     def host(self, state):
         return state
@@ -137,5 +148,5 @@ class CpuEngine:
     def derived(self, state):
         """(p, von Mises, elastic energy) per particle of the current state (output rows only)."""
         out = np.empty((3, state.n))
-        self._derived(state.s, state.iv, state.mat, out)
+        self.loops["derived"](state.s, state.iv, state.mat, out)
         return out

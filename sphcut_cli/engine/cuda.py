@@ -11,10 +11,11 @@ from contextlib import contextmanager
 
 from ..errors import DeviceFailure, Unavailable
 from ..physics.build import PhysicsOptions
+from .neighbour_lists import NeighbourLists
+from .schedule import REORDERED, Primitive, rebuild_schedule, step_schedule
 
 BLOCK = 128
 COPIED = ("s", "s0", "d", "aux", "cont", "iv", "mat", "num", "tool", "cases")
-REORDERED = ("s", "d", "cont", "iv")
 RETURNED = ("s", "d", "aux", "cont", "iv")   # read by observe and the health checks; d for checkpoints
 
 
@@ -43,7 +44,7 @@ def device_errors(what, n_particles):
 
 
 class CudaEngine:
-    """Advances a batch State on the GPU with the kernels of cuda_kernels."""
+    """Advances a batch State on the GPU: the step schedule (engine.schedule), one kernel a pass."""
 
     name = "cuda"
 
@@ -53,13 +54,13 @@ class CudaEngine:
                               "machine; use engine = \"auto\" or \"cpu\"")
         from numba import config
 
-        from .cpu import make_cpu_kernels
         from .cuda_kernels import compile_kernels
         self.options = options
         # the simulator runs a block as Python threads: keep its one-block scan small
         self.scan_threads = 32 if config.ENABLE_CUDASIM else 512
         self.k = compile_kernels(options, self.scan_threads)
-        self._derived = make_cpu_kernels(options)[-1]
+        self.schedule = step_schedule(options)
+        self.rebuild_steps = rebuild_schedule(options)
 
     def prepare(self, state):
         with device_errors("allocating the state", state.n):
@@ -67,51 +68,72 @@ class CudaEngine:
 
     def _allocate(self, state):
         from numba import cuda
-        g = state.grid
-        n_cells = g.cells_per_case * g.n_cases
+        self.lists = NeighbourLists.for_state(state)
+        g = self.lists.grid
+        n, n_cells = state.n, g.cells_per_case * g.n_cases
         self.dev = {k: cuda.to_device(np.ascontiguousarray(getattr(state, k))) for k in COPIED}
         self.spare = {k: cuda.device_array_like(self.dev[k]) for k in REORDERED}
-        self.gi = cuda.to_device(g.int_params())
-        self.gf = cuda.to_device(g.float_params())
-        self.count = cuda.to_device(np.zeros(n_cells, dtype=np.int64))
-        self.start = cuda.device_array(n_cells + 1, dtype=np.int64)
-        self.cursor = cuda.device_array(n_cells, dtype=np.int64)
-        self.perm = cuda.device_array(state.n, dtype=np.int64)
-        self.where = cuda.device_array(state.n, dtype=np.int64)
-        self.blocks = (state.n + BLOCK - 1) // BLOCK
+        self.dev.update(
+            grid=cuda.to_device(g.int_params()), gf=cuda.to_device(g.float_params()),
+            cell_count=cuda.to_device(np.zeros(n_cells, dtype=np.int64)),
+            start=cuda.device_array(n_cells + 1, dtype=np.int64),
+            cell_cursor=cuda.device_array(n_cells, dtype=np.int64),
+            perm=cuda.device_array(n, dtype=np.int64), where=cuda.device_array(n, dtype=np.int64),
+            count=cuda.to_device(np.zeros(n, dtype=np.int64)),
+            cursor=cuda.device_array(n, dtype=np.int64),
+            nstart=cuda.device_array(n + 1, dtype=np.int64),
+            nlist=cuda.device_array(self.lists.initial_capacity(n), dtype=np.int64),
+            xref=cuda.device_array((2, n), dtype=np.float64),
+            drift=cuda.device_array(1, dtype=np.float64))
+        self.blocks = (n + BLOCK - 1) // BLOCK
         self.cell_blocks = (n_cells + BLOCK - 1) // BLOCK
+        self.due = True
 
     def step(self, state, dt, t=0.0):
         """One predictor–corrector step of every case, then the contact at t + dt (as the CPU)."""
         with device_errors(f"a step at t = {t:.6g} s", state.n):
-            self._step(state, dt, t)
+            for item in self.schedule:
+                self._run(item, dt, t)
 
-    def _step(self, state, dt, t):
-        k, D, S = self.k, self.dev, self.spare
-        nb, b = self.blocks, BLOCK
-        k.cells[nb, b](D["s"], D["iv"], self.gf, self.gi, self.count)
-        k.scan[1, self.scan_threads](self.count, self.start, self.cursor)
-        k.place[nb, b](D["iv"], self.cursor, self.perm)
-        k.order[self.cell_blocks, b](self.start, self.perm)
-        k.reorder_predict[nb, b](D["s"], D["d"], D["cont"], D["iv"], self.perm, S["s"], S["d"],
-                                 S["cont"], S["iv"], D["s0"], D["aux"], D["mat"], D["num"],
-                                 float(dt))
+    def _run(self, item, dt, t):
+        if isinstance(item, Primitive):
+            getattr(self, item.name)(dt, t)
+            return
+        D = self.dev
+        scalars = dict(dt=float(dt), t_end=float(t + dt), r2list=float(self.lists.r2list))
+        args = [scalars[a] if a in scalars else D[a] for a in item.args]
+        getattr(self.k, item.name)[self.blocks, BLOCK](*args)
+
+    def rebuild(self, dt, t):
+        D = self.dev
+        if not self.due:
+            D["drift"].copy_to_device(np.zeros(1))
+            self.k.max_drift[self.blocks, BLOCK](D["s"], D["xref"], D["drift"])
+            self.due = self.lists.drifted(float(D["drift"].copy_to_host()[0]))
+        if self.due:
+            for item in self.rebuild_steps:
+                self._run(item, dt, t)
+            self.lists.rebuilt()
+            self.due = False
+
+    def sort_by_cell(self, dt, t):
+        k, D, S, nb, b = self.k, self.dev, self.spare, self.blocks, BLOCK
+        k.cells[nb, b](D["s"], D["iv"], D["gf"], D["grid"], D["cell_count"])
+        k.scan[1, self.scan_threads](D["cell_count"], D["start"], D["cell_cursor"])
+        k.place[nb, b](D["iv"], D["cell_cursor"], D["perm"])
+        k.order[self.cell_blocks, b](D["start"], D["perm"])
         for name in REORDERED:
+            k.reorder[nb, b](D[name], D["perm"], S[name])
             D[name], S[name] = S[name], D[name]
-        if self.options.gradient_correction:
-            k.moments[nb, b](D["s"], D["aux"], D["iv"], self.start, self.gi, D["mat"], D["num"])
-        if self.options.mirror_ghosts or self.options.image_ghosts:
-            k.index_by_id[nb, b](D["iv"], self.where)
-        if self.options.mirror_ghosts:
-            k.ghosts[nb, b](D["s"], D["aux"], D["iv"], self.where)
-        if self.options.image_ghosts:
-            k.image_velocities[nb, b](D["s"], D["iv"], self.where)
-        k.rates[nb, b](D["s"], D["aux"], D["cont"], D["iv"], self.start, self.gi, D["mat"],
-                       D["num"], D["d"])
-        if self.options.image_ghosts:
-            k.image_reactions[nb, b](D["s"], D["d"], D["aux"], D["iv"], self.where)
-        k.correct_contact[nb, b](D["s"], D["s0"], D["d"], D["cont"], D["iv"], D["mat"], D["num"],
-                                 D["tool"], D["cases"], float(t + dt), float(dt))
+
+    def neighbour_starts(self, dt, t):
+        from numba import cuda
+        D = self.dev
+        self.k.scan[1, self.scan_threads](D["count"], D["nstart"], D["cursor"])
+        n = D["nstart"].shape[0] - 1
+        total = int(D["nstart"][n:].copy_to_host()[0])
+        if total > D["nlist"].shape[0]:
+            D["nlist"] = cuda.device_array(self.lists.grown_capacity(total), dtype=np.int64)
 
     def host(self, state):
         """Copy the device state into the host State (output rows only) and return it."""
@@ -122,8 +144,9 @@ class CudaEngine:
 
     def derived(self, state):
         """(p, von Mises, elastic energy) per particle, from the host copy of the last row."""
+        from .cpu import make_cpu_kernels
         out = np.empty((3, state.n))
-        self._derived(state.s, state.iv, state.mat, out)
+        make_cpu_kernels(self.options)["derived"](state.s, state.iv, state.mat, out)
         return out
 
     def synchronize(self):

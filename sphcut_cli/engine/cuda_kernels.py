@@ -1,23 +1,25 @@
-"""The CUDA kernels as plain Python functions: thin launchers over the same per-particle physics
-bodies the CPU engine runs (numba-cuda compiles each @njit body into a device function).
+"""The CUDA kernels as plain Python functions: one kernel per pass of the step schedule
+(engine.schedule) over the same per-particle physics bodies the CPU engine runs (numba-cuda
+compiles each @njit body into a device function), and the engine's own primitives.
 
 Kept apart from the engine so that the kernels can be type-checked and compiled to PTX on a
 machine without a GPU (tests/engine/test_cuda.py). Nothing here touches a device.
 
-One step is seven launches: cell ids with a histogram, a one-block scan, placement, a per-cell
-insertion sort (so the order inside a cell is the CPU's stable counting sort, run to run), then
-reorder + predictor, rates, corrector + contact; before the rates, moments where the
-kernel-gradient correction is on, index_by_id + ghosts where the scene has thermal mirror
-ghosts, index_by_id + image_velocities (and image_reactions after the rates) where it has a
-clamp held by images.
+A step is three launches (predict, rates, correct with the contact) and one for the drift, more
+where the scene has a gradient correction or ghosts. A rebuild sorts by cell in four (cell ids
+with a histogram, a one-block scan, placement, a per-cell insertion sort, so that the order
+inside a cell is the CPU's stable counting sort, run to run), reorders, counts the neighbours,
+scans the counts (the same one-block scan) and fills the lists.
 """
 from types import SimpleNamespace
 
 from numba import cuda, types
 
 from ..physics.build import PhysicsOptions, make_physics
-from ..physics.layout import CASE, CELL, PID, X, Y
+from ..physics.layout import CASE, CELL, X, Y
+from ..physics.stencil import drift2_i
 from .neighbours import cell_index
+from .schedule import ARG_KINDS, all_passes, build_loop
 
 F2 = types.float64[:, ::1]
 F1 = types.float64[::1]
@@ -30,10 +32,6 @@ def kernel_functions(options: PhysicsOptions, scan_threads: int):
     """{name: plain Python kernel function} for one physics build; scan_threads is the block size
     of the scan kernel (a compile-time constant of its shared array)."""
     ph = make_physics(options)
-    predict_i, rates_i, correct_i, contact_i = ph.predict_i, ph.rates_i, ph.correct_i, ph.contact_i
-    moments_i, ghost_i = ph.moments_i, ph.ghost_i
-    image_velocity_i, image_reaction_i = ph.image_velocity_i, ph.image_reaction_i
-    CONTACT = options.contact
     NT = scan_threads
 
     def cells(s, iv, gf, gi, count):
@@ -91,82 +89,42 @@ def kernel_functions(options: PhysicsOptions, scan_threads: int):
                     b -= 1
                 perm[b + 1] = v
 
-    def reorder_predict(s, d, cont, iv, perm, s_new, d_new, cont_new, iv_new, s0, aux, mat, num,
-                        dt):
+    def reorder(src, perm, dst):
+        """dst[:, k] = src[:, perm[k]] for every field (float or integer columns)."""
         k = cuda.grid(1)
         if k < perm.shape[0]:
             p = perm[k]
-            for f in range(s.shape[0]):
-                s_new[f, k] = s[f, p]
-            for f in range(d.shape[0]):
-                d_new[f, k] = d[f, p]
-            for f in range(cont.shape[0]):
-                cont_new[f, k] = cont[f, p]
-            for f in range(iv.shape[0]):
-                iv_new[f, k] = iv[f, p]
-            predict_i(k, s_new, s0, d_new, aux, iv_new, mat, num, dt)
+            for f in range(src.shape[0]):
+                dst[f, k] = src[f, p]
 
-    def moments(s, aux, iv, start, grid, mat, num):
+    def max_drift(s, xref, out):
+        """out[0] = the largest squared drift since the lists were built (out zeroed before)."""
         i = cuda.grid(1)
         if i < s.shape[1]:
-            moments_i(i, s, aux, iv, start, grid, mat, num)
+            cuda.atomic.max(out, 0, drift2_i(i, s, xref))
 
-    def index_by_id(iv, where):
-        k = cuda.grid(1)
-        if k < iv.shape[1]:
-            where[iv[PID, k]] = k
-
-    def ghosts(s, aux, iv, where):
-        i = cuda.grid(1)
-        if i < s.shape[1]:
-            ghost_i(i, s, aux, iv, where)
-
-    def image_velocities(s, iv, where):
-        i = cuda.grid(1)
-        if i < s.shape[1]:
-            image_velocity_i(i, s, iv, where)
-
-    def image_reactions(s, d, aux, iv, where):
-        i = cuda.grid(1)
-        if i < s.shape[1]:
-            image_reaction_i(i, s, d, aux, iv, where)
-
-    def rates(s, aux, cont, iv, start, grid, mat, num, d):
-        i = cuda.grid(1)
-        if i < s.shape[1]:
-            rates_i(i, s, aux, cont, iv, start, grid, mat, num, d)
-
-    def correct_contact(s, s0, d, cont, iv, mat, num, tool, cases, t, dt):
-        i = cuda.grid(1)
-        if i < s.shape[1]:
-            correct_i(i, s, s0, d, iv, mat, num, dt)
-            if CONTACT:
-                contact_i(i, s, cont, iv, mat, tool, cases, t, dt)
-
-    return dict(cells=cells, scan=scan, place=place, order=order,
-                reorder_predict=reorder_predict, moments=moments, index_by_id=index_by_id,
-                ghosts=ghosts, image_velocities=image_velocities,
-                image_reactions=image_reactions, rates=rates, correct_contact=correct_contact)
+    kernels = dict(cells=cells, scan=scan, place=place, order=order, reorder=reorder,
+                   max_drift=max_drift)
+    for name, p in all_passes(options).items():
+        kernels[name] = build_loop(p, "cuda", ph, {"cuda": cuda})
+    return kernels
 
 
-SIGNATURES = dict(
-    cells=(F2, I2, F1, I1, I1),
-    scan=(I1, I1, I1),
-    place=(I2, I1, I1),
-    order=(I1, I1),
-    reorder_predict=(F2, F2, F2, I2, I1, F2, F2, F2, I2, F2, F2, F2, F1, F),
-    moments=(F2, F2, I2, I1, I1, F2, F1),
-    index_by_id=(I2, I1),
-    ghosts=(F2, F2, I2, I1),
-    image_velocities=(F2, I2, I1),
-    image_reactions=(F2, F2, F2, I2, I1),
-    rates=(F2, F2, F2, I2, I1, I1, F2, F1, F2),
-    correct_contact=(F2, F2, F2, F2, I2, F2, F1, F1, F2, F, F),
-)
+_TYPES = dict(f2=types.float64[:, ::1], i2=types.int64[:, ::1], f1=types.float64[::1],
+              i1=types.int64[::1], f=types.float64)
+
+
+def signatures(options: PhysicsOptions):
+    """{kernel name: argument types} of every kernel of one build, for offline compilation (the
+    engine compiles lazily, on each kernel's first launch)."""
+    sig = dict(cells=(F2, I2, F1, I1, I1), scan=(I1, I1, I1), place=(I2, I1, I1),
+               order=(I1, I1), reorder=(F2, I1, F2), max_drift=(F2, F2, F1))
+    for name, p in all_passes(options).items():
+        sig[name] = tuple(_TYPES[ARG_KINDS[a]] for a in p.args)
+    return sig
 
 
 def compile_kernels(options: PhysicsOptions, scan_threads: int):
-    """The kernels compiled for the current device with fixed signatures (no per-launch typing)."""
+    """The kernels for the current device, each compiled on its first launch."""
     fns = kernel_functions(options, scan_threads)
-    return SimpleNamespace(**{name: cuda.jit((types.void(*SIGNATURES[name])))(fn)
-                              for name, fn in fns.items()})
+    return SimpleNamespace(**{name: cuda.jit(fn) for name, fn in fns.items()})

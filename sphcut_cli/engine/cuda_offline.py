@@ -27,10 +27,10 @@ def compile_ptx(options, name, cc=(9, 0), scan_threads=512):
     """PTX of one sphcut kernel for one physics build (needs the NVVM and NVRTC wheels)."""
     from numba import cuda
 
-    from .cuda_kernels import SIGNATURES, kernel_functions
+    from .cuda_kernels import kernel_functions, signatures
     enable_offline_ptx(cc)
     fn = kernel_functions(options, scan_threads)[name]
-    ptx, _ = cuda.compile_ptx(fn, SIGNATURES[name], cc=cc)
+    ptx, _ = cuda.compile_ptx(fn, signatures(options)[name], cc=cc)
     return ptx
 
 
@@ -39,7 +39,7 @@ def type_check(options, name, cc=(9, 0), scan_threads=512):
     from numba import types
     from numba.cuda.compiler import compile_cuda
 
-    from .cuda_kernels import SIGNATURES, kernel_functions
+    from .cuda_kernels import kernel_functions, signatures
     enable_offline_ptx(cc)
     fn = kernel_functions(options, scan_threads)[name]
-    return compile_cuda(fn, types.void, SIGNATURES[name], cc=cc)
+    return compile_cuda(fn, types.void, signatures(options)[name], cc=cc)

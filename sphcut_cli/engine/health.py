@@ -116,7 +116,8 @@ def paired_particles(st, sel, dx, limits):
 
 
 def case_index(st, n_cases):
-    """Particle indices of each case (the state is re-sorted every step)."""
-    order = np.argsort(st.iv[CASE], kind="stable")
+    """Particle indices of each case, in id order, so that a sum over a case adds its particles
+    in the same order however the state is sorted in memory."""
+    order = np.lexsort((st.iv[PID], st.iv[CASE]))
     counts = np.bincount(st.iv[CASE], minlength=n_cases)
     return np.split(order, np.cumsum(counts)[:-1])

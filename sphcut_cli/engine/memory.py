@@ -1,22 +1,24 @@
 """What a batch takes of a GPU's memory, and how many grid points fit in what the device has free.
 
 Counted from the arrays the CUDA engine allocates (engine.cuda): per particle the state s, the
-saved state s0, the rates d, aux, contact and integer columns, the reorder spares of s, d, cont
-and iv, and the sort's perm and where; per cell the count, start and cursor of the cell sort.
-Every entry is 8 bytes.
+saved state s0, the rates d, aux, contact and integer columns and the reorder spare of each, the
+sort's perm and where, the neighbour lists' counts, cursor, starts, reference positions and
+their entries (engine.neighbour_lists, at the default 2h + skin = 3.2 dx); per cell the count,
+start and cursor of the cell sort. Every entry is 8 bytes.
 """
 from ..physics.layout import N_AUX, N_CONTACT, N_INT, N_RATES, N_STATE
 
-DEVICE_BYTES_PER_PARTICLE = 8 * (2 * N_STATE + N_RATES + 2 * N_RATES + N_AUX + 2 * N_CONTACT
-                                 + 2 * N_INT + 2)
-DEVICE_BYTES_PER_CELL = 8 * 3     # count, cursor, start (which has one entry more)
+NEIGHBOUR_ENTRIES = 1.5 * 3.14159265358979 * 3.2 ** 2   # per particle (neighbour_capacity)
+DEVICE_BYTES_PER_PARTICLE = 8 * (2 * (N_STATE + N_RATES + N_RATES + N_AUX + N_CONTACT + N_INT)
+                                 + 2 + 3 + 2 + NEIGHBOUR_ENTRIES)
+DEVICE_BYTES_PER_CELL = 8 * 3     # count, cursor, start (which has one entry more, as the lists' starts do; and the drift)
 # the rest stays free for the context, the compiled kernels and the driver's own allocations
 DEVICE_SHARE = 0.8
 
 
 def batch_device_bytes(n_particles, n_cells):
     """Bytes the CUDA engine allocates for a batch of n_particles over n_cells cells."""
-    return n_particles * DEVICE_BYTES_PER_PARTICLE + n_cells * DEVICE_BYTES_PER_CELL + 8
+    return int(n_particles * DEVICE_BYTES_PER_PARTICLE + n_cells * DEVICE_BYTES_PER_CELL + 3 * 8)
 
 
 def points_that_fit(particles_per_point, cells_per_point, free_bytes, share=DEVICE_SHARE):

@@ -1,11 +1,13 @@
-"""Cell-list neighbour search on the CPU: cell ids keyed by case, stable counting sort, reorder.
+"""The CPU engine's primitives of a neighbour-list rebuild: cell ids keyed by case, a stable
+counting sort, the reorder, the lists' starts; and the largest drift since the build.
 
 After the sort, the particles of each cell are contiguous and the three cells of a stencil row are
-contiguous too, so rates_i scans three index ranges.
+contiguous too, so the list build scans three index ranges per particle (physics.stencil).
 """
 from numba import njit, prange
 
-from ..physics.layout import CASE, CELL, PID, X, Y
+from ..physics.layout import CASE, CELL, X, Y
+from ..physics.stencil import drift2_i
 
 OPTS = dict(cache=True, error_model="numpy", boundscheck=False)
 
@@ -53,8 +55,19 @@ def reorder(src, perm, dst):
             dst[f, k] = src[f, p]
 
 
-@njit(parallel=True, **OPTS)
-def index_by_id(iv, where):
-    """where[id] = current index of the particle with that id (mirror ghosts find their mirror)."""
-    for k in prange(iv.shape[1]):
-        where[iv[PID, k]] = k
+@njit(**OPTS)
+def prefix_sum(count, nstart):
+    """nstart[i] = Σ_{k<i} count[k] (n + 1 entries); returns the total."""
+    nstart[0] = 0
+    for i in range(count.shape[0]):
+        nstart[i + 1] = nstart[i] + count[i]
+    return nstart[count.shape[0]]
+
+
+@njit(**OPTS)
+def max_drift2(s, xref):
+    """The largest squared distance a particle has moved since the lists were built [m²]."""
+    m = 0.0
+    for i in range(s.shape[1]):
+        m = max(m, drift2_i(i, s, xref))
+    return m

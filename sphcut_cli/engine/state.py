@@ -45,6 +45,9 @@ class Grid:
         return np.array([self.xmin, self.ymin, 1.0 / self.cell_size], dtype=np.float64)
 
 
+PARTICLE_ARRAYS = ("s", "s0", "d", "aux", "cont", "iv")
+
+
 @dataclass
 class State:
     """All arrays of one batch, host (numpy) or device; shapes are [field, particle]."""
@@ -89,6 +92,12 @@ class State:
                    np.ascontiguousarray(num, dtype=np.float64), grid,
                    None if tool is None else np.ascontiguousarray(tool, dtype=np.float64),
                    None if cases is None else np.ascontiguousarray(cases, dtype=np.float64))
+
+    def keep(self, mask):
+        """Keep only the particles where mask is true (in place): the cases a run has finished
+        with leave the batch, so the rest step faster."""
+        for k in PARTICLE_ARRAYS:
+            setattr(self, k, np.ascontiguousarray(getattr(self, k)[:, mask]))
 
     def by_id(self):
         """Permutation that puts particles back in their original (id) order."""

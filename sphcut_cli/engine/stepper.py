@@ -4,6 +4,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from ..physics.layout import CASE
 from .health import Failure, HealthLimits, case_index, check_case
 
 
@@ -11,6 +12,7 @@ from .health import Failure, HealthLimits, case_index, check_case
 class CaseRun:
     status: str = "running"
     failure: object = None
+    stopped_at_step: int = None   # where stop() ended it early (its forces steady)
 
 
 @dataclass
@@ -36,7 +38,7 @@ def output_steps(n_steps, n_rows):
 
 
 def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), progress=None,
-        on_failure=None, checkpoint=None):
+        on_failure=None, checkpoint=None, stop=None):
     """Advance state for n_steps of dt; call observe(host, t, step, active, groups) at each row,
     groups being the particle indices of each case.
 
@@ -46,6 +48,9 @@ def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), 
     failed) and no longer observed; the run stops when none is left.
     checkpoint (results.checkpoint.Checkpointer): resume from it when it holds this run, and
     save to it whenever it is due; a resumed run takes the same steps as an uninterrupted one.
+    stop(case) → True ends a sound case early, at an output row (complete, stopped_at_step set).
+    A case that has failed or stopped leaves the batch: its particles are dropped, and the
+    rest go on without them.
     """
     n_cases = state.grid.n_cases
     stats = RunStats(cases=[CaseRun() for _ in range(n_cases)])
@@ -60,7 +65,8 @@ def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), 
     else:
         step, e0, saved_cases, wall_before = resumed
         stats.cases = [CaseRun(c["status"], None if c["failure"] is None else
-                               Failure(**c["failure"])) for c in saved_cases]
+                               Failure(**c["failure"]), c.get("stopped_at_step"))
+                       for c in saved_cases]
         stats.resumed_at_step = step
     rows = output_steps(n_steps, n_rows)
     t_start = time.perf_counter()
@@ -92,6 +98,12 @@ def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), 
                 stats.cases[c] = CaseRun("failed", fail)
                 if on_failure is not None:
                     on_failure(host, c, sel, t, fail)
+            elif stop is not None and stop(c):
+                stats.cases[c] = CaseRun("complete", None, step)
+        finished = [c for c in range(n_cases) if active[c] and not _active(stats)[c]]
+        if finished and any(_active(stats)):
+            state.keep(np.isin(host.iv[CASE], finished, invert=True))
+            engine.prepare(state)
         if progress is not None:
             progress(step, n_steps)
         if not any(_active(stats)):
@@ -111,8 +123,8 @@ def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), 
 
 
 def _saved(stats):
-    return [dict(status=c.status, failure=None if c.failure is None else asdict(c.failure))
-            for c in stats.cases]
+    return [dict(status=c.status, failure=None if c.failure is None else asdict(c.failure),
+                 stopped_at_step=c.stopped_at_step) for c in stats.cases]
 
 
 def _active(stats):

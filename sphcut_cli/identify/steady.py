@@ -57,3 +57,30 @@ def batch_means_error(values, weights, blocks=BLOCKS):
     parts = np.array_split(np.arange(len(values)), blocks)
     means = np.array([np.average(values[k], weights=weights[k]) for k in parts])
     return float(means.std(ddof=1) / np.sqrt(blocks))
+
+
+def steady_enough(history, speed_m_per_s, window_mm, tolerance, start_s=None):
+    """method.md §4: the early-stop test of a cut's force history so far. True when its steady
+    window (from start_s, or detected as steady_forces does) spans at least window_mm of cut
+    and, for Fc and Ft both, (a) the means of the window's first and second halves differ by
+    less than tolerance × the window's mean (no drift) and (b) the window mean's batch-means
+    standard error is below tolerance × the mean (the mean is known)."""
+    t = np.asarray(history["time"], dtype=float)
+    if t.size < 4 * BLOCKS:
+        return False
+    start = steady_start(t, history["Fc"]) if start_s is None else start_s
+    if (t[-1] - start) * speed_m_per_s * 1e3 < window_mm:
+        return False
+    dt = np.diff(np.concatenate([[0.0], t]))
+    rows = np.nonzero(steady_window(t, start))[0]
+    if rows.size < 2 * BLOCKS:
+        return False
+    first, second = rows[:rows.size // 2], rows[rows.size // 2:]
+    for name in ("Fc", "Ft"):
+        v = np.asarray(history[name], dtype=float)
+        mean = abs(np.average(v[rows], weights=dt[rows]))
+        drift = abs(np.average(v[first], weights=dt[first])
+                    - np.average(v[second], weights=dt[second]))
+        if drift >= tolerance * mean or batch_means_error(v[rows], dt[rows]) >= tolerance * mean:
+            return False
+    return True

@@ -64,7 +64,7 @@ def make_scalar_physics(precision="float64", return_norm="correct"):
 @lru_cache(maxsize=None)
 def make_physics(options: PhysicsOptions):
     """Scalar physics plus the per-particle bodies (moments_i, ghost_i, image_velocity_i,
-    image_reaction_i, rates_i, predict_i, correct_i, contact_i).
+    image_reaction_i, rates_i, predict_i, correct_i, contact_i, and the neighbour list's).
 
     options.precision is the precision of the pair arithmetic in rates_i only; the integration,
     the return mapping and the contact (accumulated state) are float64 always.
@@ -72,6 +72,7 @@ def make_physics(options: PhysicsOptions):
     from .correction import make_moments_i
     from .ghosts import make_ghost_i, make_image_i
     from .rates import make_rates_i
+    from .stencil import count_neighbours_i, fill_neighbours_i, index_by_id_i, mark_reference_i
     from .tool_contact import make_contact_i
     from .update import make_update_i
 
@@ -83,4 +84,6 @@ def make_physics(options: PhysicsOptions):
     ns.image_velocity_i, ns.image_reaction_i = make_image_i(ns)
     ns.predict_i, ns.correct_i = make_update_i(ns, options)
     ns.contact_i = make_contact_i(ns)
+    (ns.count_neighbours_i, ns.fill_neighbours_i, ns.mark_reference_i,
+     ns.index_by_id_i) = (count_neighbours_i, fill_neighbours_i, mark_reference_i, index_by_id_i)
     return ns

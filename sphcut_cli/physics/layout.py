@@ -19,12 +19,15 @@ N_RATES = 10
 # (physics.consistency; set only where gradient_correction is on): x row CXX, CXY (linear),
 # CXA, CXB, CXC (quadratic), y row likewise
 (P, C, RXX, RXY, RYY, MINDIST, CXX, CXY, CYX, CYY, CXA, CXB, CXC, CYA, CYB, CYC,
- TCOND, GAX, GAY) = range(19)
-N_AUX = 19
+ TCOND, GAX, GAY, VOL, TXX, TXY, TYY) = range(23)
+N_AUX = 23
 # TCOND: the temperature a particle shows to heat conduction (its own T; a mirror ghost's from
 # its mirror particle), set each step where the scene has mirror ghosts
 # GAX, GAY: the acceleration the plate's pairs give a clamp's image ghost, which its partner
 # takes over (physics.ghosts, image_reaction_i) [m/s²]
+# VOL, TXX, TXY, TYY: the terms every pair reads of its neighbour, computed once per particle by
+# the predictor: the volume m/ρ [m²/m] and the stress over density squared (S − p I)/ρ²
+# [Pa m⁶/kg²]
 
 # contact, per workpiece particle: normal and friction force on it [N/m] (the friction force is
 # also the elastic–plastic history), and running sums kept per particle so that no step needs a
@@ -70,5 +73,5 @@ N_MAT = 16
 
 # numerical constants: num[field]
 (NUM_H, NUM_DX, NUM_ALPHA, NUM_BETA, NUM_AS_EPS, NUM_AS_N, NUM_W_DX, NUM_XSPH,
- NUM_RTOL, NUM_MAXIT) = range(10)
-N_NUM = 10
+ NUM_RTOL, NUM_MAXIT, NUM_SKIN) = range(11)
+N_NUM = 11

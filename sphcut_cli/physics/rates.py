@@ -9,14 +9,13 @@ import math
 from numba import njit
 
 from .layout import (
-    CELL, CXA, CXB, CXC, CXX, CXY, CYA, CYB, CYC, CYX, CYY, DRHO, DSXX, DSXY, DSYY, DSZZ, DT,
+    CXA, CXB, CXC, CXX, CXY, CYA, CYB, CYC, CYX, CYY, DRHO, DSXX, DSXY, DSYY, DSZZ, DT,
     DVX, DVY, DX, DY,
     FIXED_VELOCITY, FLAGS, FNX, FNY, FTX, FTY, GAX, GAY, IMAGE_GHOST, M, MAT, MAT_COND, MAT_CP,
     MAT_G, MAT_MECHANICAL,
-    MINDIST, NUM_ALPHA, NUM_AS_N, NUM_BETA, NUM_H, NUM_W_DX, NUM_XSPH, P, RHO,
-    RXX, RXY, RYY, C, SXX, SXY, SYY, SZZ, T, TCOND, VX, VY, X, Y,
+    MINDIST, NUM_ALPHA, NUM_AS_N, NUM_BETA, NUM_H, NUM_W_DX, NUM_XSPH, RHO,
+    RXX, RXY, RYY, C, SXX, SXY, SYY, SZZ, T, TCOND, TXX, TXY, TYY, VOL, VX, VY, X, Y,
 )
-from .stencil import stencil_row
 
 
 def make_rates_i(ph, options):
@@ -34,11 +33,11 @@ def make_rates_i(ph, options):
     IMAGES = options.image_ghosts    # a clamp held by images: its particles carry no stress
 
     @njit(inline="always", cache=True)
-    def rates_i(i, s, aux, cont, iv, start, grid, mat, num, d):
+    def rates_i(i, s, aux, cont, iv, nstart, nlist, mat, num, d):
         """Eqs. (13)–(16): dρ/dt, dv/dt, dr/dt (XSPH), dS/dt (Jaumann) and dT/dt of particle i.
 
-        s, aux, cont, iv: particle arrays [field, particle]; start: cell starts; grid = (ncx, ncy,
-        cells per case); mat: material table; num: numerical constants; d: rates out [SI units].
+        s, aux, cont, iv: particle arrays [field, particle]; nstart, nlist: the neighbour
+        list (physics.stencil); mat: material table; num: numerical constants; d: rates out [SI units].
         """
         # Positions, velocities and accumulated state are float64; with precision = "float32"
         # the pair arithmetic runs in F on differences taken in float64, which keeps the
@@ -53,11 +52,8 @@ def make_rates_i(ph, options):
         mi = iv[MAT, i]
         mech_i = mat[mi, MAT_MECHANICAL] > half
         k_i, cp_i = F(mat[mi, MAT_COND]), F(mat[mi, MAT_CP])
-        p_i, c_i = F(aux[P, i]), F(aux[C, i])
-        ri2 = one / (rhoi * rhoi)
-        txx_i = (F(s[SXX, i]) - p_i) * ri2
-        txy_i = F(s[SXY, i]) * ri2
-        tyy_i = (F(s[SYY, i]) - p_i) * ri2
+        c_i = F(aux[C, i])
+        txx_i, txy_i, tyy_i = F(aux[TXX, i]), F(aux[TXY, i]), F(aux[TYY, i])
         rxx_i, rxy_i, ryy_i = F(aux[RXX, i]), F(aux[RXY, i]), F(aux[RYY, i])
         if CORRECT:
             cxx_i, cxy_i = F(aux[CXX, i]), F(aux[CXY, i])
@@ -66,84 +62,78 @@ def make_rates_i(ph, options):
             cya_i, cyb_i, cyc_i = F(aux[CYA, i]), F(aux[CYB, i]), F(aux[CYC, i])
         lxx = lxy = lyx = lyy = ax = ay = xsx = xsy = heat = zero
         mind2 = big
-        c = iv[CELL, i]
-        for ddy in range(-1, 2):
-            jb, je = stencil_row(c, ddy, grid, start)
-            for j in range(jb, je):
-                dx = F(xi - s[X, j])
-                dy = F(yi - s[Y, j])
-                r2 = dx * dx + dy * dy
-                if r2 >= r2max or j == i:
-                    continue
-                mind2 = min(mind2, r2)
-                r = math.sqrt(r2)
-                dw = kernel_derivative(r, h) / r
-                gx = dw * dx
-                gy = dw * dy
-                rhoj = F(s[RHO, j])
-                mass_j = F(s[M, j])
-                vj = mass_j / rhoj
-                mj = iv[MAT, j]
-                if COND:
-                    k_ij = pair_conductivity(k_i, F(mat[mj, MAT_COND]))
-                    Tj = F(aux[TCOND, j]) if GHOSTS else F(s[T, j])
-                    heat += pair_heat_flux(k_ij, Ti, Tj, r2, dx * gx + dy * gy, vj, h)
-                if MECH and mech_i and mat[mj, MAT_MECHANICAL] > half:
-                    w = kernel_value(r, h)
-                    if CORRECT:
-                        # side i: ĝ_ij = (W/h) C_i p(Δ); side j: −ĝ_ji, where p(−Δ) flips
-                        # the linear part only (Bonet & Lok 1999: each side's stress on its own
-                        # gradient, the pair forces stay equal and opposite)
-                        wh = w / h
-                        px, py = -dx / h, -dy / h
-                        pa, pb, pc = half * px * px, px * py, half * py * py
-                        gix = wh * (cxx_i * px + cxy_i * py + cxa_i * pa + cxb_i * pb + cxc_i * pc)
-                        giy = wh * (cyx_i * px + cyy_i * py + cya_i * pa + cyb_i * pb + cyc_i * pc)
-                        gjx = wh * (F(aux[CXX, j]) * px + F(aux[CXY, j]) * py - F(aux[CXA, j]) * pa
-                                    - F(aux[CXB, j]) * pb - F(aux[CXC, j]) * pc)
-                        gjy = wh * (F(aux[CYX, j]) * px + F(aux[CYY, j]) * py - F(aux[CYA, j]) * pa
-                                    - F(aux[CYB, j]) * pb - F(aux[CYC, j]) * pc)
-                    else:
-                        gix, giy = gx, gy
-                    dvx = F(s[VX, j] - vxi)
-                    dvy = F(s[VY, j] - vyi)
-                    lxx += vj * dvx * gix
-                    lxy += vj * dvx * giy
-                    lyx += vj * dvy * gix
-                    lyy += vj * dvy * giy
-                    pij = artificial_viscosity(-(dvx * dx + dvy * dy), r2, h, c_i, F(aux[C, j]),
-                                               rhoi, rhoj, alpha, beta)
-                    rj2 = one / (rhoj * rhoj)
-                    pj = F(aux[P, j])
-                    txx_j = (F(s[SXX, j]) - pj) * rj2
-                    txy_j = F(s[SXY, j]) * rj2
-                    tyy_j = (F(s[SYY, j]) - pj) * rj2
-                    fn = as_weight(w, w_dx, as_n) if AS else zero
-                    if CORRECT:
-                        # the artificial stress, a stress, on each side's own gradient too
-                        uxx_i = txx_i + fn * rxx_i
-                        uxy_i = txy_i + fn * rxy_i
-                        uyy_i = tyy_i + fn * ryy_i
-                        uxx_j = txx_j + fn * F(aux[RXX, j])
-                        uxy_j = txy_j + fn * F(aux[RXY, j])
-                        uyy_j = tyy_j + fn * F(aux[RYY, j])
-                        ax += mass_j * (uxx_i * gix + uxy_i * giy + uxx_j * gjx + uxy_j * gjy)
-                        ay += mass_j * (uxy_i * gix + uyy_i * giy + uxy_j * gjx + uyy_j * gjy)
-                        txx = tyy = -pij
-                        txy = zero
-                    else:
-                        txx = txx_i + txx_j - pij
-                        txy = txy_i + txy_j
-                        tyy = tyy_i + tyy_j - pij
-                        if AS:
-                            txx += fn * (rxx_i + F(aux[RXX, j]))
-                            txy += fn * (rxy_i + F(aux[RXY, j]))
-                            tyy += fn * (ryy_i + F(aux[RYY, j]))
-                    ax += mass_j * (txx * gx + txy * gy)
-                    ay += mass_j * (txy * gx + tyy * gy)
-                    xw = xsph_weight(mass_j, rhoi, rhoj, w, xsph)
-                    xsx += xw * dvx
-                    xsy += xw * dvy
+        for k in range(nstart[i], nstart[i + 1]):
+            j = nlist[k]
+            dx = F(xi - s[X, j])
+            dy = F(yi - s[Y, j])
+            r2 = dx * dx + dy * dy
+            if r2 >= r2max:
+                continue
+            mind2 = min(mind2, r2)
+            r = math.sqrt(r2)
+            dw = kernel_derivative(r, h) / r
+            gx = dw * dx
+            gy = dw * dy
+            rhoj = F(s[RHO, j])
+            mass_j = F(s[M, j])
+            vj = F(aux[VOL, j])
+            mj = iv[MAT, j]
+            if COND:
+                k_ij = pair_conductivity(k_i, F(mat[mj, MAT_COND]))
+                Tj = F(aux[TCOND, j]) if GHOSTS else F(s[T, j])
+                heat += pair_heat_flux(k_ij, Ti, Tj, r2, dx * gx + dy * gy, vj, h)
+            if MECH and mech_i and mat[mj, MAT_MECHANICAL] > half:
+                w = kernel_value(r, h)
+                if CORRECT:
+                    # side i: ĝ_ij = (W/h) C_i p(Δ); side j: −ĝ_ji, where p(−Δ) flips
+                    # the linear part only (Bonet & Lok 1999: each side's stress on its own
+                    # gradient, the pair forces stay equal and opposite)
+                    wh = w / h
+                    px, py = -dx / h, -dy / h
+                    pa, pb, pc = half * px * px, px * py, half * py * py
+                    gix = wh * (cxx_i * px + cxy_i * py + cxa_i * pa + cxb_i * pb + cxc_i * pc)
+                    giy = wh * (cyx_i * px + cyy_i * py + cya_i * pa + cyb_i * pb + cyc_i * pc)
+                    gjx = wh * (F(aux[CXX, j]) * px + F(aux[CXY, j]) * py - F(aux[CXA, j]) * pa
+                                - F(aux[CXB, j]) * pb - F(aux[CXC, j]) * pc)
+                    gjy = wh * (F(aux[CYX, j]) * px + F(aux[CYY, j]) * py - F(aux[CYA, j]) * pa
+                                - F(aux[CYB, j]) * pb - F(aux[CYC, j]) * pc)
+                else:
+                    gix, giy = gx, gy
+                dvx = F(s[VX, j] - vxi)
+                dvy = F(s[VY, j] - vyi)
+                lxx += vj * dvx * gix
+                lxy += vj * dvx * giy
+                lyx += vj * dvy * gix
+                lyy += vj * dvy * giy
+                pij = artificial_viscosity(-(dvx * dx + dvy * dy), r2, h, c_i, F(aux[C, j]),
+                                           rhoi, rhoj, alpha, beta)
+                txx_j, txy_j, tyy_j = F(aux[TXX, j]), F(aux[TXY, j]), F(aux[TYY, j])
+                fn = as_weight(w, w_dx, as_n) if AS else zero
+                if CORRECT:
+                    # the artificial stress, a stress, on each side's own gradient too
+                    uxx_i = txx_i + fn * rxx_i
+                    uxy_i = txy_i + fn * rxy_i
+                    uyy_i = tyy_i + fn * ryy_i
+                    uxx_j = txx_j + fn * F(aux[RXX, j])
+                    uxy_j = txy_j + fn * F(aux[RXY, j])
+                    uyy_j = tyy_j + fn * F(aux[RYY, j])
+                    ax += mass_j * (uxx_i * gix + uxy_i * giy + uxx_j * gjx + uxy_j * gjy)
+                    ay += mass_j * (uxy_i * gix + uyy_i * giy + uxy_j * gjx + uyy_j * gjy)
+                    txx = tyy = -pij
+                    txy = zero
+                else:
+                    txx = txx_i + txx_j - pij
+                    txy = txy_i + txy_j
+                    tyy = tyy_i + tyy_j - pij
+                    if AS:
+                        txx += fn * (rxx_i + F(aux[RXX, j]))
+                        txy += fn * (rxy_i + F(aux[RXY, j]))
+                        tyy += fn * (ryy_i + F(aux[RYY, j]))
+                ax += mass_j * (txx * gx + txy * gy)
+                ay += mass_j * (txy * gx + tyy * gy)
+                xw = xsph_weight(mass_j, rhoi, rhoj, w, xsph)
+                xsx += xw * dvx
+                xsy += xw * dvy
         aux[MINDIST, i] = math.sqrt(mind2)
         flags = iv[FLAGS, i]
         if flags & IMAGE_GHOST:   # its partner takes this over (ghosts.image_reaction_i)

@@ -6,7 +6,7 @@ from numba import njit
 
 
 def make_stabilisers(F):
-    zero, half, one, two, c001 = F(0.0), F(0.5), F(1.0), F(2.0), F(0.01)
+    zero, half, one, two, four, c001 = F(0.0), F(0.5), F(1.0), F(2.0), F(4.0), F(0.01)
 
     @njit(inline="always", cache=True)
     def artificial_viscosity(vr, r2, h, c_i, c_j, rho_i, rho_j, alpha, beta):
@@ -41,7 +41,11 @@ def make_stabilisers(F):
 
         w = W_ij, w_dx = W(Δp) [1/m²]; n [-].
         """
-        return (w / w_dx) ** n
+        f = w / w_dx
+        if n == four:   # the usual exponent, without a pow() call in the pair loop
+            f2 = f * f
+            return f2 * f2
+        return f ** n
 
     @njit(inline="always", cache=True)
     def shifted_pair_weight(w, w_dx, n):
@@ -50,7 +54,7 @@ def make_stabilisers(F):
 
         w = W_ij, w_dx = W(Δp) [1/m²]; n [-].
         """
-        return max((w / w_dx) ** n - one, zero)
+        return max(pair_weight(w, w_dx, n) - one, zero)
 
     @njit(inline="always", cache=True)
     def xsph_weight(m_j, rho_i, rho_j, W, eps):

@@ -7,14 +7,14 @@ from numba import njit
 from .layout import (
     C, EPS, EPSDOT, FIXED_TEMPERATURE, FLAGS, M, MAT, MAT_A, MAT_B, MAT_C, MAT_CHI, MAT_CP,
     MAT_EPS0, MAT_G, MAT_K, MAT_MJC, MAT_NJC, MAT_PLASTIC, MAT_RHO0, MAT_TM, MAT_TR,
-    N_INTEGRATED, NUM_AS_EPS, NUM_MAXIT, NUM_RTOL, P, RETURN_MAPPING_FAILED, RHO, RXX, RXY, RYY,
+    N_INTEGRATED, NUM_AS_EPS, TXX, TXY, TYY, VOL, NUM_MAXIT, NUM_RTOL, P, RETURN_MAPPING_FAILED, RHO, RXX, RXY, RYY,
     QHELD, STATUS, SXX, SXY, SYY, SZZ, T, WPL,
 )
 
 
 def make_update_i(ph, options):
     F = ph.F
-    zero, half = F(0.0), F(0.5)
+    zero, half, one = F(0.0), F(0.5), F(1.0)
     pressure, sound_speed = ph.pressure, ph.sound_speed
     artificial_stress, radial_return = ph.artificial_stress, ph.radial_return
     plastic_heating = ph.plastic_heating
@@ -24,7 +24,8 @@ def make_update_i(ph, options):
     def predict_i(i, s, s0, d, aux, iv, mat, num, dt):
         """method.md §1: midpoint predictor y½ = yⁿ + ½dt ẏ, then p (linear EOS), c and artificial stress R at y½.
 
-        s: state, s0: saved yⁿ, d: last rates, aux: out (p, c, R) [SI]; dt [s].
+        s: state, s0: saved yⁿ, d: last rates, aux: out (p, c, R, and the pair terms V = m/ρ,
+        (S − p I)/ρ²) [SI]; dt [s].
         """
         for f in range(N_INTEGRATED):
             s0[f, i] = s[f, i]
@@ -44,6 +45,11 @@ def make_update_i(ph, options):
         aux[RXX, i] = rxx
         aux[RXY, i] = rxy
         aux[RYY, i] = ryy
+        ri2 = one / (rho * rho)
+        aux[VOL, i] = s[M, i] / rho
+        aux[TXX, i] = (s[SXX, i] - p) * ri2
+        aux[TXY, i] = s[SXY, i] * ri2
+        aux[TYY, i] = (s[SYY, i] - p) * ri2
 
     @njit(inline="always", cache=True)
     def correct_i(i, s, s0, d, iv, mat, num, dt):

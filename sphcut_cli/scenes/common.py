@@ -11,7 +11,7 @@ from ..physics.eos import bulk_modulus, shear_modulus
 from ..physics.layout import (
     MAT_A, MAT_B, MAT_C, MAT_CHI, MAT_COND, MAT_CP, MAT_EPS0, MAT_G, MAT_K, MAT_MECHANICAL,
     MAT_MJC, MAT_NJC, MAT_PLASTIC, MAT_RHO0, MAT_TM, MAT_TR, N_MAT, N_NUM, NUM_ALPHA, NUM_AS_EPS,
-    NUM_AS_N, NUM_BETA, NUM_DX, NUM_H, NUM_MAXIT, NUM_RTOL, NUM_W_DX, NUM_XSPH,
+    NUM_AS_N, NUM_BETA, NUM_DX, NUM_H, NUM_MAXIT, NUM_RTOL, NUM_SKIN, NUM_W_DX, NUM_XSPH,
 )
 
 
@@ -44,6 +44,7 @@ def numerics_row(numerics, dx):
     num[NUM_W_DX] = make_scalar_physics("float64").kernel_value(dx, h)
     num[NUM_XSPH] = numerics.xsph
     num[NUM_RTOL], num[NUM_MAXIT] = numerics.return_rtol, numerics.return_max_iterations
+    num[NUM_SKIN] = numerics.neighbour_skin_over_dx * dx
     return num
 
 

@@ -60,14 +60,10 @@ def to_naive(st):
 
 
 def cpu_rates(st, options):
-    """st with its rates (st.d) from one sort, predictor (dt = 0) and rate evaluation."""
+    """st with its rates (st.d) from one predictor (dt = 0), list build and rate evaluation."""
     eng = CpuEngine(options)
     eng.prepare(st)
-    eng.sort(st)
-    eng.predict(st.s, st.s0, np.zeros_like(st.d), st.aux, st.iv, st.mat, st.num, 0.0)
-    if options.gradient_correction:
-        eng.moments(st.s, st.aux, st.iv, eng.start, eng.gi, st.mat, st.num)
-    eng.rates(st.s, st.aux, st.cont, st.iv, eng.start, eng.gi, st.mat, st.num, st.d)
+    eng.rates_at(st)
     return st
 
 
@@ -90,7 +86,7 @@ def test_sort_keeps_every_particle_once():
     st = batch(3)
     eng = CpuEngine(PhysicsOptions())
     eng.prepare(st)
-    eng.sort(st)
+    eng.sort_by_cell(st, 0.0, 0.0)
     assert sorted(st.iv[PID]) == list(range(st.n))
     cells = st.iv[4]
     assert np.all(np.diff(cells) >= 0)

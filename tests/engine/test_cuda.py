@@ -10,7 +10,7 @@ import sys
 import pytest
 from numba import cuda
 
-from sphcut_cli.engine.cuda_kernels import SIGNATURES
+from sphcut_cli.engine.cuda_kernels import signatures
 from sphcut_cli.engine.cuda_offline import compile_ptx, enable_offline_ptx, type_check
 from sphcut_cli.physics.build import PhysicsOptions
 from tests.conftest import CASES, ROOT
@@ -37,13 +37,15 @@ def test_the_offline_shim_still_finds_what_it_patches():
 
 @pytest.mark.parametrize("build", BUILDS)
 def test_every_kernel_types_and_lowers(build):
-    for name in SIGNATURES:
+    names = signatures(BUILDS[build])
+    assert {"predict", "rates", "correct", "count_neighbours", "fill_neighbours"} <= set(names)
+    for name in names:
         type_check(BUILDS[build], name)
 
 
 @pytest.mark.parametrize("build", ["cut-fp64", "cut-fp32"])
 def test_every_kernel_compiles_to_ptx_for_sm_90(build):
-    ptx = {name: compile_ptx(BUILDS[build], name) for name in SIGNATURES}
+    ptx = {name: compile_ptx(BUILDS[build], name) for name in signatures(BUILDS[build])}
     for name, text in ptx.items():
         assert ".target sm_90" in text and ".entry" in text, name
     f32_ops = ptx["rates"].count(".f32")

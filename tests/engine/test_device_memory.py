@@ -10,6 +10,7 @@ from sphcut_cli.case.load import load_case
 from sphcut_cli.cli import app
 from sphcut_cli.engine import cuda
 from sphcut_cli.engine.memory import DEVICE_SHARE, batch_device_bytes
+from sphcut_cli.engine.neighbour_lists import neighbour_capacity
 from sphcut_cli.scenes import build_scene
 from sphcut_cli.sweep import SweepError, batch_size, run_sweep
 from tests.conftest import CASES
@@ -30,7 +31,9 @@ def test_device_bytes_count_the_arrays_the_cuda_engine_allocates():
     copied = sum(getattr(st, k).nbytes for k in ("s", "s0", "d", "aux", "cont", "iv"))
     spares = sum(getattr(st, k).nbytes for k in cuda.REORDERED)
     sort = 2 * n * 8 + (cells + (cells + 1) + cells) * 8      # perm, where; count, start, cursor
-    assert batch_device_bytes(n, cells) == copied + spares + sort
+    # neighbour counts, cursor, starts, reference positions, the drift; the lists' entries
+    lists = (n + n + (n + 1) + 2 * n + 1) * 8 + neighbour_capacity(n, 3.2) * 8
+    assert batch_device_bytes(n, cells) == pytest.approx(copied + spares + sort + lists, abs=16)
 
 
 def test_a_sweep_that_does_not_fit_the_device_is_split_and_says_so():

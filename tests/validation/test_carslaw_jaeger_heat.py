@@ -81,8 +81,7 @@ def laplacian(f, jitter, seed=0):
                               Grid.covering(-2, -2, 42, 42, 3.0, 1))
     eng = CpuEngine(PhysicsOptions(mechanics=False, plasticity=False, artificial_stress=False))
     eng.prepare(st)
-    eng.sort(st)
-    eng.rates(st.s, st.aux, st.cont, st.iv, eng.start, eng.gi, st.mat, st.num, st.d)
+    eng.rates_at(st)
     inner = (np.abs(st.s[X] - 20) < 12) & (np.abs(st.s[Y] - 20) < 12)
     return st.s[X][inner], st.s[Y][inner], st.d[DT][inner]
 

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from sphcut_cli.case.load import load_case
-from sphcut_cli.identify.steady import steady_forces, steady_start, steady_window
+from sphcut_cli.engine.stepper import output_steps
+from sphcut_cli.identify.steady import steady_enough, steady_forces, steady_start, steady_window
 from sphcut_cli.physics.build import make_scalar_physics
 from sphcut_cli.physics.layout import MAT, T, TOOL_GEOMETRY, TOOL_X0, TOOL_Y0, X, Y
 from sphcut_cli.results.h5 import read_result
@@ -169,3 +170,29 @@ def test_the_faces_share_the_tool_force_and_the_rake_contact_is_measured(quick):
     assert case.tool.edge_radius_mm < length < 5 * case.cut.depth_mm
     t_ref = case.workpiece.material.reference_temperature_K
     assert (h["rake_contact_temperature_K"][keep] > t_ref).all()
+
+
+def test_a_cut_stopped_when_steady_reports_the_full_cuts_forces(quick, tmp_path):
+    case, res, h, _ = quick
+    window_mm, tolerance = 0.2, 0.06
+    speed = case.cut.speed_m_per_min / 60.0
+    rows = len(h["time"])
+
+    def upto(k):
+        return {n: np.asarray(h[n])[:k] for n in ("time", "Fc", "Ft")}
+    # the first row at which the test passes, replayed on the full cut's history
+    k = next((k for k in range(1, rows + 1)
+              if steady_enough(upto(k), speed, window_mm, tolerance)), None)
+    assert k is not None and k < 0.8 * rows, k
+    full, short = steady_forces(h), steady_forces(upto(k))
+    for name in ("Fc", "Ft"):
+        assert abs(short[name] - full[name]) <= max(0.01 * full[name], 2 * short[f"{name}_sem"]), \
+            (name, short[name], full[name], short[f"{name}_sem"])
+    # the time loop stops at that row, with the same history up to it
+    _, res2, h2, _ = cut(tmp_path, "cut.stop_when_steady=true",
+                         f"cut.steady_window_mm={window_mm}", f"cut.steady_tolerance={tolerance}")
+    assert res2.status == "complete" and len(h2["time"]) == k
+    scene = build_scene(case)
+    assert res2.n_steps == output_steps(scene.n_steps, case.output.history_rows)[k - 1]
+    np.testing.assert_array_equal(h2["Fc"], np.asarray(h["Fc"])[:k])
+    assert res2.forces["Fc"] == pytest.approx(short["Fc"], rel=1e-12)

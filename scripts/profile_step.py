@@ -1,0 +1,57 @@
+"""The share of a cutting step's time in each pass of the CPU engine, on the quick cut.
+
+    python scripts/profile_step.py --rows 17 --steps 400
+
+Times each pass of CpuEngine.step (its schedule) separately over --steps steps (after warm-up), and a full
+run of the same length with output rows and health checks, so that their cost shows too.
+"""
+import argparse
+import time
+from pathlib import Path
+
+from sphcut_cli.case.load import load_case
+from sphcut_cli.engine.cpu import CpuEngine
+from sphcut_cli.scenes import build_scene
+
+CASES = Path(__file__).resolve().parents[1] / "cases"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--rows", type=int, default=17)
+    ap.add_argument("--steps", type=int, default=400)
+    ap.add_argument("--case", default=str(CASES / "ti6al4v-quick.toml"))
+    ap.add_argument("--advance-mm", type=float, default=0.0,
+                    help="cut this far first (untimed), so the chip has formed")
+    a = ap.parse_args()
+    case = load_case(a.case, [f"workpiece.particles_over_height={a.rows}"])
+    scene = build_scene(case, None)
+    state = scene.state()
+    eng = CpuEngine(scene.options)
+    eng.prepare(state)
+
+    def step(t, dt):
+        eng.step(state, dt, t)
+
+    dt = scene.dt
+    first = 5 + int(a.advance_mm * 1e-3 / (case.cut.speed_m_per_min / 60.0) / dt)
+    for k in range(first):
+        step(k * dt, dt)
+    builds0 = eng.lists.builds
+    eng.profile()
+    t0 = time.perf_counter()
+    for k in range(first, first + a.steps):
+        step(k * dt, dt)
+    total = time.perf_counter() - t0
+    print(f"rows {a.rows}, after {a.advance_mm} mm: {state.n} particles, {a.steps} steps, "
+          f"{state.n * a.steps / total:.3g} particle-steps/s (bare passes)")
+    times = eng.pass_time
+    for name, v in sorted(times.items(), key=lambda kv: -kv[1]):
+        print(f"  {name:12s} {100 * v / total:5.1f} %  {1e6 * v / a.steps:8.1f} µs/step")
+    print(f"  neighbour-list builds: {eng.lists.builds - builds0} in the {a.steps} steps timed")
+    # the stepper's output rows and health checks, at the case's row rate
+    print(f"  steps per output row in a full run: {scene.n_steps / case.output.history_rows:.0f}")
+
+
+if __name__ == "__main__":
+    main()

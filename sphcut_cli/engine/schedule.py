@@ -1,0 +1,120 @@
+"""A step's passes, written once: both engines run this schedule, the CPU each pass as one prange
+loop, CUDA each as one kernel. A new pass is added here and nowhere else.
+
+A pass is a loop over the particles that calls one or more per-particle bodies (physics *_i
+functions) with named arrays; the bodies fused into one pass read nothing that another particle
+writes in it. A primitive (sort_by_cell, neighbour_starts) is an engine's own algorithm: a sort,
+a prefix sum.
+
+One step, t → t + dt:
+
+    predict                       y½ = yⁿ + ½dt ẏ, and the EOS, artificial stress, pair terms
+    [rebuild, when due]           sort by cell, (index by id), count, starts, fill the lists
+    moments                       (gradient correction)
+    ghosts                        (thermal mirror ghosts)
+    image_velocities              (a clamp held by images)
+    rates                         the one neighbour loop
+    image_reactions               (a clamp held by images)
+    correct                       yⁿ⁺¹, the return mapping, then the tool contact at t + dt
+
+The rebuild is due on the first step and whenever a particle's predicted position has drifted
+more than half the skin from where it was when the lists were built (physics.stencil).
+"""
+from typing import NamedTuple
+
+# what each body takes after the particle index, by name; the engines hold arrays by these names
+BODY_ARGS = {
+    "predict_i": ("s", "s0", "d", "aux", "iv", "mat", "num", "dt"),
+    "moments_i": ("s", "aux", "iv", "nstart", "nlist", "mat", "num"),
+    "ghost_i": ("s", "aux", "iv", "where"),
+    "image_velocity_i": ("s", "iv", "where"),
+    "rates_i": ("s", "aux", "cont", "iv", "nstart", "nlist", "mat", "num", "d"),
+    "image_reaction_i": ("s", "d", "aux", "iv", "where"),
+    "correct_i": ("s", "s0", "d", "iv", "mat", "num", "dt"),
+    "contact_i": ("s", "cont", "iv", "mat", "tool", "cases", "t_end", "dt"),
+    "index_by_id_i": ("iv", "where"),
+    "count_neighbours_i": ("s", "iv", "start", "grid", "r2list", "count"),
+    "fill_neighbours_i": ("s", "iv", "start", "grid", "r2list", "nstart", "nlist"),
+    "mark_reference_i": ("s", "xref"),
+}
+
+# the type of every name (for CUDA signatures): 2D arrays are [field, particle], C order; the
+# scalars are the step dt and its end t_end = t + dt (the contact acts at the step's end)
+ARG_KINDS = dict(s="f2", s0="f2", d="f2", aux="f2", cont="f2", mat="f2", cases="f2", xref="f2",
+                 iv="i2", num="f1", tool="f1", nstart="i1", nlist="i1", where="i1", start="i1",
+                 grid="i1", count="i1", dt="f", t_end="f", r2list="f")
+
+# the arrays a rebuild's sort permutes (the rest is recomputed every step or belongs to cases)
+REORDERED = ("s", "s0", "d", "aux", "cont", "iv")
+
+
+class Pass(NamedTuple):
+    name: str
+    bodies: tuple
+
+    @property
+    def args(self):
+        """The union of the bodies' arguments, in order of first use."""
+        out = []
+        for b in self.bodies:
+            out += [a for a in BODY_ARGS[b] if a not in out]
+        return tuple(out)
+
+
+class Primitive(NamedTuple):
+    name: str
+
+
+def rebuild_schedule(options):
+    """The neighbour-list rebuild: sort, where-index (ghosts), count, starts, fill."""
+    steps = [Primitive("sort_by_cell")]
+    if options.mirror_ghosts or options.image_ghosts:
+        steps.append(Pass("index_by_id", ("index_by_id_i",)))
+    steps += [Pass("count_neighbours", ("count_neighbours_i",)), Primitive("neighbour_starts"),
+              Pass("fill_neighbours", ("fill_neighbours_i", "mark_reference_i"))]
+    return tuple(steps)
+
+
+def step_schedule(options):
+    """The passes of one step; Primitive("rebuild") marks where a due rebuild runs."""
+    steps = [Pass("predict", ("predict_i",)), Primitive("rebuild")]
+    if options.gradient_correction:
+        steps.append(Pass("moments", ("moments_i",)))
+    if options.mirror_ghosts:
+        steps.append(Pass("ghosts", ("ghost_i",)))
+    if options.image_ghosts:
+        steps.append(Pass("image_velocities", ("image_velocity_i",)))
+    steps.append(Pass("rates", ("rates_i",)))
+    if options.image_ghosts:
+        steps.append(Pass("image_reactions", ("image_reaction_i",)))
+    steps.append(Pass("correct", ("correct_i", "contact_i") if options.contact else
+                      ("correct_i",)))
+    return tuple(steps)
+
+
+def all_passes(options):
+    """Every Pass an engine compiles for these options, by name."""
+    return {p.name: p for p in step_schedule(options) + rebuild_schedule(options)
+            if isinstance(p, Pass)}
+
+
+def loop_source(p, kind):
+    """Python source of the loop of pass p: kind "cpu" (a prange loop) or "cuda" (a kernel).
+    Generated, so that a pass's arguments are named once, in BODY_ARGS."""
+    head = f"def {p.name}({', '.join(p.args)}):\n"
+    if kind == "cpu":
+        lines = ["    for i in prange(iv.shape[1]):"]
+    else:
+        lines = ["    i = cuda.grid(1)", "    if i < iv.shape[1]:"]
+    lines += [f"        {b}(i, {', '.join(BODY_ARGS[b])})" for b in p.bodies]
+    return head + "\n".join(lines) + "\n"
+
+
+def build_loop(p, kind, bodies, namespace):
+    """The plain Python function of pass p (see loop_source), its bodies taken from `bodies`
+    (an object with the *_i functions as attributes); namespace supplies prange or cuda."""
+    assert "iv" in p.args, p   # the loop's length
+    scope = dict(namespace)
+    scope.update({b: getattr(bodies, b) for b in p.bodies})
+    exec(compile(loop_source(p, kind), f"<sphcut pass {p.name}>", "exec"), scope)
+    return scope[p.name]
