@@ -21,10 +21,11 @@ def main():
     ap.add_argument("--rows", type=int, default=17)
     ap.add_argument("--steps", type=int, default=400)
     ap.add_argument("--case", default=str(CASES / "ti6al4v-quick.toml"))
+    ap.add_argument("--set", action="append", default=[], help="a case override, as in sphcut")
     ap.add_argument("--advance-mm", type=float, default=0.0,
                     help="cut this far first (untimed), so the chip has formed")
     a = ap.parse_args()
-    case = load_case(a.case, [f"workpiece.particles_over_height={a.rows}"])
+    case = load_case(a.case, [f"workpiece.particles_over_height={a.rows}"] + a.set)
     scene = build_scene(case, None)
     state = scene.state()
     eng = CpuEngine(scene.options)
@@ -48,7 +49,8 @@ def main():
     times = eng.pass_time
     for name, v in sorted(times.items(), key=lambda kv: -kv[1]):
         print(f"  {name:12s} {100 * v / total:5.1f} %  {1e6 * v / a.steps:8.1f} µs/step")
-    print(f"  neighbour-list builds: {eng.lists.builds - builds0} in the {a.steps} steps timed")
+    print(f"  neighbour-list builds: {eng.lists.builds - builds0} in the {a.steps} steps timed, "
+          f"{eng.arrays['nstart'][-1] / state.n:.1f} entries a list")
     # the stepper's output rows and health checks, at the case's row rate
     print(f"  steps per output row in a full run: {scene.n_steps / case.output.history_rows:.0f}")
 

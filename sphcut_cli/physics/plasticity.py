@@ -67,6 +67,20 @@ def make_plasticity(F, deviator_norm, return_norm="correct"):
         return (dhard * R + hard * dR) * soft
 
     @njit(inline="always", cache=True)
+    def hardening_and_slope(jc, eps, rate, dt):
+        """Eq. (8) without its thermal factor: (A + B ε̄ⁿ)(1 + C ln(1 + ε̇/ε̇0)) and its
+        derivative along a return with ε̇ = Δε̄/dt [Pa]; one power and one logarithm.
+
+        jc as flow_stress; eps [-], rate [1/s], dt [s]. ε̄ floored at tiny (ε̄^(n−1) finite).
+        """
+        A, B, C, m, n, rate0, T_ref, T_melt = jc
+        e = max(eps, tiny)
+        en = e ** n
+        hard = A + B * en
+        R = rate_factor(rate, rate0, C)
+        return hard * R, n * B * en / e * R + hard * C / (rate0 + rate) / dt
+
+    @njit(inline="always", cache=True)
     def reference_solver_norm(sxx, sxy, syy, szz):
         """method.md §2: the reference solver's √(Sxx² + Syy² + Szz² + Sxy²) [Pa], wrong in shear.
 
@@ -97,11 +111,11 @@ def make_plasticity(F, deviator_norm, return_norm="correct"):
         hi = (norm - s23 * sy0) / (two * G)
         dl = hi
         failed = True
-        sy = sy0
+        soft = one - homologous_temperature(T, jc[6], jc[7]) ** jc[3]   # T is held
         for _ in range(maxit):
             de = s23 * dl
-            sy = flow_stress(jc, eps + de, de / dt, T)
-            g = norm - two * G * dl - s23 * sy
+            hr, dhr = hardening_and_slope(jc, eps + de, de / dt, dt)
+            g = norm - two * G * dl - s23 * soft * hr
             if abs(g) <= rtol * norm:
                 failed = False
                 break
@@ -109,7 +123,7 @@ def make_plasticity(F, deviator_norm, return_norm="correct"):
                 lo = dl
             else:
                 hi = dl
-            slope = -two * G - s23 * s23 * flow_stress_slope(jc, eps + de, de / dt, T, dt)
+            slope = -two * G - s23 * s23 * soft * dhr
             step = -g / slope
             new = dl + step
             if new <= lo or new >= hi:
