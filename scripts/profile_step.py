@@ -2,8 +2,9 @@
 
     python scripts/profile_step.py --rows 17 --steps 400
 
-Times each pass of CpuEngine.step (its schedule) separately over --steps steps (after warm-up), and a full
-run of the same length with output rows and health checks, so that their cost shows too.
+Times each pass of CpuEngine.step (its schedule) separately over --steps steps, after warm-up
+steps (and --advance-mm of cut, untimed, so that the chip has formed); NUMBA_NUM_THREADS sets
+the threads. Any case: --case cases/validation/rings.toml (then no --rows).
 """
 import argparse
 import time
@@ -18,14 +19,15 @@ CASES = Path(__file__).resolve().parents[1] / "cases"
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--rows", type=int, default=17)
+    ap.add_argument("--rows", type=int, default=None, help="workpiece.particles_over_height")
     ap.add_argument("--steps", type=int, default=400)
     ap.add_argument("--case", default=str(CASES / "ti6al4v-quick.toml"))
     ap.add_argument("--set", action="append", default=[], help="a case override, as in sphcut")
     ap.add_argument("--advance-mm", type=float, default=0.0,
                     help="cut this far first (untimed), so the chip has formed")
     a = ap.parse_args()
-    case = load_case(a.case, [f"workpiece.particles_over_height={a.rows}"] + a.set)
+    rows = [] if a.rows is None else [f"workpiece.particles_over_height={a.rows}"]
+    case = load_case(a.case, rows + a.set)
     scene = build_scene(case, None)
     state = scene.state()
     eng = CpuEngine(scene.options)
@@ -35,7 +37,9 @@ def main():
         eng.step(state, dt, t)
 
     dt = scene.dt
-    first = 5 + int(a.advance_mm * 1e-3 / (case.cut.speed_m_per_min / 60.0) / dt)
+    first = 5
+    if a.advance_mm:
+        first += int(a.advance_mm * 1e-3 / (case.cut.speed_m_per_min / 60.0) / dt)
     for k in range(first):
         step(k * dt, dt)
     builds0 = eng.lists.builds
@@ -51,8 +55,6 @@ def main():
         print(f"  {name:12s} {100 * v / total:5.1f} %  {1e6 * v / a.steps:8.1f} µs/step")
     print(f"  neighbour-list builds: {eng.lists.builds - builds0} in the {a.steps} steps timed, "
           f"{eng.arrays['nstart'][-1] / state.n:.1f} entries a list")
-    # the stepper's output rows and health checks, at the case's row rate
-    print(f"  steps per output row in a full run: {scene.n_steps / case.output.history_rows:.0f}")
 
 
 if __name__ == "__main__":

@@ -97,6 +97,9 @@ def _print_results(results):
                       f"Ft = {f['Ft']:.1f} ± {f['Ft_sem']:.1f} N/mm (± the mean's standard "
                       f"error; the signal scatters by {f['Fc_std']:.1f}, {f['Ft_std']:.1f})",
                       markup=False, highlight=False, soft_wrap=True)
+        if r.stopped_when_steady:
+            err.print(f"  stopped when steady, at step {r.n_steps} (t = "
+                      f"{r.n_steps * r.dt_s * 1e6:.4g} µs)", markup=False, highlight=False)
         if r.failure_reason:
             err.print(f"  failed: {r.failure_reason}", markup=False, highlight=False,
                       soft_wrap=True)

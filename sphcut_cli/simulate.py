@@ -54,6 +54,7 @@ class CaseResult:
     particle_steps_per_s: float
     params: dict
     forces: dict = None   # steady Fc, Ft (N/mm) of a cut
+    stopped_when_steady: bool = False   # its forces were steady before the planned end
 
     def summary(self):
         d = dict(vars(self))
@@ -132,7 +133,8 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
         path, key = checkpoint_path(out_dir, case_hash(simulated_toml(case)), names_out)
         checkpoint = Checkpointer(path, key, checkpoint_every_s,
                                   *_job_codec(rows, snaps, heat0, last_good))
-    stop = steady_stop(case, rows, stop_when_steady)
+    planned_end_s = scene.n_steps * scene.dt
+    stop = steady_stop(case, rows, stop_when_steady, planned_end_s)
     stats = stepper.run(engine, state, scene.dt, scene.n_steps, n_rows, observe, scene.dx,
                         limits=scene.limits, progress=progress, on_failure=on_failure,
                         checkpoint=checkpoint, stop=stop)
@@ -155,6 +157,7 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
                      engine=engine.name, precision=case.numerics.precision, status=run_c.status,
                      failure_reason=reason, n_particles=int(counts[c]), n_steps=n_steps,
                      stopped_when_steady=run_c.stopped_at_step is not None,
+                     planned_end_s=planned_end_s,
                      resumed_at_step=stats.resumed_at_step,
                      dt_s=scene.dt, wall_time_s=stats.wall_time_s, particle_steps_per_s=pps,
                      **params)
@@ -168,18 +171,19 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
         forces = None
         if case.scene == "orthogonal_cut" and rows[c]["time"]:
             named = case.experiment.steady_start_us if case.experiment else None
-            forces = steady_forces(rows[c], None if named is None else named * 1e-6)
+            forces = steady_forces(rows[c], None if named is None else named * 1e-6,
+                                   planned_end_s)
         results.append(CaseResult(name, path, run_c.status, reason, int(counts[c]),
                                   n_steps, scene.dt, stats.wall_time_s, pps, params,
-                                  forces))
+                                  forces, run_c.stopped_at_step is not None))
     if checkpoint is not None:
         checkpoint.remove()
     return results
 
 
-def steady_stop(case, rows, default):
+def steady_stop(case, rows, default, planned_end_s):
     """stop(c) for the time loop: True once cut c's forces are steady (None: the case does not
-    stop early)."""
+    stop early); planned_end_s, the whole cut's time, places the steady window's start."""
     if case.scene != "orthogonal_cut":
         return None
     cut = case.cut
@@ -190,7 +194,8 @@ def steady_stop(case, rows, default):
     speed = cut.speed_m_per_min / 60.0
 
     def stop(c):
-        return steady_enough(rows[c], speed, cut.steady_window_mm, cut.steady_tolerance, start)
+        return steady_enough(rows[c], speed, cut.steady_window_mm, cut.steady_tolerance, start,
+                             planned_end_s)
     return stop
 
 

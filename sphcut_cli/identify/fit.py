@@ -37,7 +37,8 @@ def load_sweep(result_dir):
             raise FitError(f"{f}: belongs to another case (case_hash {attrs.get('case_hash')} "
                            f"≠ {manifest['case_hash']} in the manifest)")
         ok = attrs.get("status") == "complete" and len(hist["time"]) > 0
-        forces = steady_forces(hist, None if named is None else named * 1e-6) if ok else None
+        forces = (steady_forces(hist, None if named is None else named * 1e-6,
+                                attrs.get("planned_end_s")) if ok else None)
         points[p["index"]] = (attrs, forces)
     return manifest, points
 

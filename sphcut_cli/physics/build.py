@@ -46,7 +46,7 @@ def make_scalar_physics(precision="float64", return_norm="correct"):
     """The scalar physics functions for one float type and return norm, as a namespace."""
     F = PRECISIONS[precision]
     ns = SimpleNamespace(F=F)
-    ns.kernel_value, ns.kernel_derivative = make_kernel(F)
+    ns.kernel_value, ns.kernel_derivative, ns.kernel_pair = make_kernel(F)
     ns.pressure, ns.sound_speed = make_eos(F)
     ns.jaumann_rate, ns.deviator_norm, ns.von_mises, ns.elastic_energy_density = make_stress(F)
     (ns.homologous_temperature, ns.rate_factor, ns.flow_stress, ns.flow_stress_slope,

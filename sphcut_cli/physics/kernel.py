@@ -40,4 +40,21 @@ def make_kernel(F):
             return -c075 * s * t * t
         return zero
 
-    return kernel_value, kernel_derivative
+    @njit(inline="always", cache=True)
+    def kernel_pair(r, h):
+        """Eq. (9): W(r, h) [1/m²] and (1/r) dW/dr [1/m⁴] of the cubic B-spline together, for
+        the pair loop: one q, and no division by r inside the core (q < 1).
+
+        r > 0, h [m]; both zero outside the support 2h.
+        """
+        q = r / h
+        s = sigma / (h * h)
+        if q < one:
+            return (s * (one - c15 * q * q + c075 * q * q * q),
+                    s / (h * h) * (-c3 + c225 * q))
+        if q < two:
+            t = two - q
+            return s * c025 * t * t * t, -c075 * s / h * t * t / r
+        return zero, zero
+
+    return kernel_value, kernel_derivative, kernel_pair

@@ -22,7 +22,7 @@ def make_rates_i(ph, options):
     F = ph.F
     zero, one, half, four = F(0.0), F(1.0), F(0.5), F(4.0)
     big = F(1e30)
-    kernel_value, kernel_derivative = ph.kernel_value, ph.kernel_derivative
+    kernel_pair = ph.kernel_pair
     artificial_viscosity, xsph_weight = ph.artificial_viscosity, ph.xsph_weight
     as_weight = ph.shifted_pair_weight if options.shifted_artificial_stress else ph.pair_weight
     pair_conductivity, pair_heat_flux = ph.pair_conductivity, ph.pair_heat_flux
@@ -71,7 +71,7 @@ def make_rates_i(ph, options):
                 continue
             mind2 = min(mind2, r2)
             r = math.sqrt(r2)
-            dw = kernel_derivative(r, h) / r
+            w, dw = kernel_pair(r, h)
             gx = dw * dx
             gy = dw * dy
             rhoj = F(s[RHO, j])
@@ -83,7 +83,6 @@ def make_rates_i(ph, options):
                 Tj = F(aux[TCOND, j]) if GHOSTS else F(s[T, j])
                 heat += pair_heat_flux(k_ij, Ti, Tj, r2, dx * gx + dy * gy, vj, h)
             if MECH and mech_i and mat[mj, MAT_MECHANICAL] > half:
-                w = kernel_value(r, h)
                 if CORRECT:
                     # side i: ĝ_ij = (W/h) C_i p(Δ); side j: −ĝ_ji, where p(−Δ) flips
                     # the linear part only (Bonet & Lok 1999: each side's stress on its own

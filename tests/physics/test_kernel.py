@@ -34,6 +34,17 @@ def test_derivative_matches_finite_difference(q):
     assert ph.kernel_derivative(q * h, h) == pytest.approx(fd, rel=1e-7)
 
 
+@pytest.mark.parametrize("q", [0.05, 0.5, 0.999, 1.001, 1.5, 1.99, 2.0, 2.5])
+def test_the_pair_form_is_the_value_and_the_derivative_over_r(q):
+    # by hand at q = 0.5, h = 1: W = σ (1 − 0.375 + 0.09375), (1/r) dW/dr = σ (−3 + 1.125)
+    h = 0.7
+    w, slope = ph.kernel_pair(q * h, h)
+    assert w == pytest.approx(ph.kernel_value(q * h, h), rel=1e-14, abs=1e-300)
+    assert slope == pytest.approx(ph.kernel_derivative(q * h, h) / (q * h), rel=1e-13, abs=1e-300)
+    sigma = 10 / (7 * math.pi)
+    assert ph.kernel_pair(0.5, 1.0) == pytest.approx((sigma * 0.71875, sigma * -1.875), rel=1e-14)
+
+
 @pytest.mark.parametrize("h_over_dx", [1.3, 1.5, 2.0])
 def test_gradient_moment_is_identity_on_a_lattice(h_over_dx):
     """Σ_j V_j (x_j − x_i) ⊗ ∇_i W_ij ≈ I (first-order consistency) in a full support."""

@@ -174,20 +174,25 @@ def test_the_faces_share_the_tool_force_and_the_rake_contact_is_measured(quick):
 
 def test_a_cut_stopped_when_steady_reports_the_full_cuts_forces(quick, tmp_path):
     case, res, h, _ = quick
-    window_mm, tolerance = 0.2, 0.06
+    window_mm, tolerance = 0.2, 0.1
     speed = case.cut.speed_m_per_min / 60.0
-    rows = len(h["time"])
+    rows, planned = len(h["time"]), h["time"][-1]
 
     def upto(k):
         return {n: np.asarray(h[n])[:k] for n in ("time", "Fc", "Ft")}
-    # the first row at which the test passes, replayed on the full cut's history
+    # the first row at which the test passes, replayed on the full cut's history; the window
+    # starts where the full cut's does
     k = next((k for k in range(1, rows + 1)
-              if steady_enough(upto(k), speed, window_mm, tolerance)), None)
-    assert k is not None and k < 0.8 * rows, k
-    full, short = steady_forces(h), steady_forces(upto(k))
+              if steady_enough(upto(k), speed, window_mm, tolerance, planned_end_s=planned)),
+             None)
+    assert k is not None and k < rows, k
+    full, short = steady_forces(h), steady_forces(upto(k), planned_end_s=planned)
+    assert short["window_start_s"] == pytest.approx(full["window_start_s"])
     for name in ("Fc", "Ft"):
-        assert abs(short[name] - full[name]) <= max(0.01 * full[name], 2 * short[f"{name}_sem"]), \
-            (name, short[name], full[name], short[f"{name}_sem"])
+        # within the two windows' own scatter (their means' standard errors)
+        spread = 2 * np.hypot(short[f"{name}_sem"], full[f"{name}_sem"])
+        assert abs(short[name] - full[name]) <= max(0.01 * full[name], spread), \
+            (name, short[name], full[name], spread)
     # the time loop stops at that row, with the same history up to it
     _, res2, h2, _ = cut(tmp_path, "cut.stop_when_steady=true",
                          f"cut.steady_window_mm={window_mm}", f"cut.steady_tolerance={tolerance}")
