@@ -34,6 +34,8 @@ def pysph_python():
 def _pysph_once(exe, steps, tmp):
     cmd = [exe, "-m", "pysph.examples.solid_mech.rings", "--max-steps", str(steps),
            "--disable-output", "-d", str(Path(tmp) / "pysph")]
+    if os.cpu_count() > 1:   # all cores, as sphcut's loops use them
+        cmd.append("--openmp")
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=3600,
                        env=dict(os.environ, OMP_NUM_THREADS=str(os.cpu_count())))
     text = r.stdout + r.stderr
