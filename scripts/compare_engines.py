@@ -65,12 +65,18 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--seconds", type=float, default=5.0)
     ap.add_argument("--no-full", action="store_true", help="throughput only, no full cuts")
+    ap.add_argument("--base-from", help="take the base's rows from this earlier --out JSON "
+                    "(the same machine), measuring this checkout only")
     ap.add_argument("--out")
     ap.add_argument("--worker")
     a = ap.parse_args()
     if a.worker:
         return worker(a.worker, a.rows[0], a.seconds)
     trees = {"base": Path(a.base).resolve(), "this": HERE}
+    earlier = {}
+    if a.base_from:
+        earlier = {(r["kind"], r["rows"]): r["base"]
+                   for r in json.loads(Path(a.base_from).read_text())}
     table = []
     jobs = [("rings", 0)] + [("step", r) for r in a.rows]
     if not a.no_full:
@@ -78,6 +84,9 @@ def main():
     for kind, rows in jobs:
         row = dict(kind=kind, rows=rows)
         for label, tree in trees.items():
+            if label == "base" and (kind, rows) in earlier:
+                row[label] = earlier[(kind, rows)]
+                continue
             row[label] = measure(tree, kind, rows, a.threads, a.seconds)
             print(label, kind, rows, json.dumps(row[label]), flush=True)
         pb = row["base"].get("particle_steps_per_s") or 0

@@ -81,7 +81,7 @@ class Cut(Section):
     # within steady_tolerance of it); unset: on in `sweep`, off in `run`
     stop_when_steady: Optional[bool] = None
     steady_window_mm: Positive = 0.25
-    steady_tolerance: Annotated[float, Field(gt=0, lt=1)] = 0.03
+    steady_tolerance: Annotated[float, Field(gt=0, lt=1)] = 0.05
 
 
 class Friction(Section):
