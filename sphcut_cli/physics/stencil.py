@@ -29,18 +29,22 @@ def stencil_row(c, ddy, grid, start):
 
 
 @njit(inline="always", cache=True)
+def listed(s, i, j, r2list):
+    """method.md §1: whether j ≠ i lies closer to i than the list radius √r2list [-]."""
+    dx = s[X, i] - s[X, j]
+    dy = s[Y, i] - s[Y, j]
+    return dx * dx + dy * dy < r2list and j != i
+
+
+@njit(inline="always", cache=True)
 def count_neighbours_i(i, s, iv, start, grid, r2list, count):
     """method.md §1: count[i] = the number of j ≠ i closer than the list radius √r2list [-]."""
-    xi, yi = s[X, i], s[Y, i]
     c = iv[CELL, i]
     n = 0
     for ddy in range(-1, 2):
         jb, je = stencil_row(c, ddy, grid, start)
         for j in range(jb, je):
-            dx = xi - s[X, j]
-            dy = yi - s[Y, j]
-            if dx * dx + dy * dy < r2list and j != i:
-                n += 1
+            n += listed(s, i, j, r2list)
     count[i] = n
 
 
@@ -52,16 +56,13 @@ def fill_neighbours_i(i, s, iv, start, grid, r2list, nstart, nlist):
     list was built and wherever the particles lie in memory: a run's numbers do not depend on
     when it was resumed or with which cases it was batched.
     """
-    xi, yi = s[X, i], s[Y, i]
     c = iv[CELL, i]
     k0 = nstart[i]
     k = k0
     for ddy in range(-1, 2):
         jb, je = stencil_row(c, ddy, grid, start)
         for j in range(jb, je):
-            dx = xi - s[X, j]
-            dy = yi - s[Y, j]
-            if dx * dx + dy * dy < r2list and j != i:
+            if listed(s, i, j, r2list):
                 # insertion by id: a list holds a few tens of entries
                 pid = iv[PID, j]
                 a = k
