@@ -5,6 +5,7 @@ Exit status: 0 success · 1 a simulation failed · 2 bad input (one line naming 
 import json
 import sys
 import time
+from contextlib import contextmanager
 from pathlib import Path
 from typing import List, Optional
 
@@ -30,11 +31,36 @@ def _fail(message, code):
     raise typer.Exit(code)
 
 
-def _load(case_file, overrides):
+def _bad_input():
+    from .errors import Unavailable
+    from .identify.fit import FitError
+    from .sweep import SweepError
+    return CaseError, SweepError, FitError, Unavailable
+
+
+def _failed_to_run():
+    from .errors import DeviceFailure
+    from .slurm import SlurmError
+    return DeviceFailure, SlurmError
+
+
+@contextmanager
+def _exit_codes(source=None):
+    """The one map from sphcut's errors to exit statuses, each reported in one line: bad input
+    (a case, a sweep directory, a fit, what cannot run here) 2; a device or Slurm failure 1.
+    source (the case file) prefixes the errors that do not name their own file."""
+    from .errors import DeviceFailure, Unavailable
     try:
+        yield
+    except _bad_input() as e:
+        _fail(f"{source}: {e}" if source and isinstance(e, Unavailable) else str(e), 2)
+    except _failed_to_run() as e:
+        _fail(f"{source}: {e}" if source and isinstance(e, DeviceFailure) else str(e), 1)
+
+
+def _load(case_file, overrides):
+    with _exit_codes():
         return load_case(case_file, overrides)
-    except CaseError as e:
-        _fail(str(e), 2)
 
 
 def _version(value: bool):
@@ -67,16 +93,10 @@ def run(case_file: Path = typer.Argument(..., help="Case file (.toml or .yaml)."
     if print_case:
         sys.stdout.write(case_to_toml(case))
         raise typer.Exit(0)
-    from .errors import DeviceFailure, Unavailable
     from .simulate import run_case
-    try:
-        with _progress(as_json) as progress:
-            results = run_case(case, out, progress=progress,
-                               checkpoint_every_s=checkpoint_every or None)
-    except Unavailable as e:
-        _fail(f"{case_file}: {e}", 2)
-    except DeviceFailure as e:
-        _fail(f"{case_file}: {e}", 1)
+    with _exit_codes(case_file), _progress(as_json) as progress:
+        results = run_case(case, out, progress=progress,
+                           checkpoint_every_s=checkpoint_every or None)
     failed = [r for r in results if r.status != "complete"]
     if as_json:
         body = results[0].summary() if len(results) == 1 else [r.summary() for r in results]
@@ -154,23 +174,16 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
         _slurm(case, out or Path("results") / case.name, shards, partition, time_limit,
                gpus_per_task, sbatch_option or [], submit, as_json)
         return
-    from .errors import DeviceFailure, Unavailable
-    from .sweep import SweepError, run_sweep
+    from .sweep import run_sweep
     out = out or Path("results") / case.name
-    try:
-        def announce(todo, done):
-            _say(f"sweep {case.name}: {len(todo) + len(done)} point(s) in this shard, "
-                 f"{len(done)} already done, {len(todo)} to run → {out}")
-        with _progress(as_json) as progress:
-            results, done, elsewhere = run_sweep(
-                case, out, shard, batch, retry_failed, progress, on_batch=_print_results,
-                on_plan=announce, checkpoint_every_s=checkpoint_every or None, say=_say)
-    except SweepError as e:
-        _fail(str(e), 2)
-    except Unavailable as e:
-        _fail(f"{case_file}: {e}", 2)
-    except DeviceFailure as e:
-        _fail(f"{case_file}: {e}", 1)
+
+    def announce(todo, done):
+        _say(f"sweep {case.name}: {len(todo) + len(done)} point(s) in this shard, "
+             f"{len(done)} already done, {len(todo)} to run → {out}")
+    with _exit_codes(case_file), _progress(as_json) as progress:
+        results, done, elsewhere = run_sweep(
+            case, out, shard, batch, retry_failed, progress, on_batch=_print_results,
+            on_plan=announce, checkpoint_every_s=checkpoint_every or None, say=_say)
     failed = [r for r in results if r.status != "complete"]
     _say(f"sweep {case.name}: {len(results) - len(failed)} complete, {len(failed)} failed, "
          f"{len(done)} skipped (done before)")
@@ -187,16 +200,14 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
 
 
 def _slurm(case, out, shards, partition, time_limit, gpus_per_task, extra, submit, as_json):
-    from .slurm import SlurmError, submit as submit_job, write_scripts
+    from .slurm import submit as submit_job, write_scripts
     from .sweep import grid_points
     n = shards or len(grid_points(case))
     job = write_scripts(case, out, n, partition, time_limit, gpus_per_task, extra=extra)
     _say(f"wrote {job.sweep_script} (array of {n} task(s)) and {job.fit_script}")
     if submit:
-        try:
+        with _exit_codes():
             submit_job(job)
-        except SlurmError as e:
-            _fail(str(e), 1)
         _say(f"submitted: sweep array job {job.sweep_job}, fit job {job.fit_job} "
              f"(after the array) → {out}")
     else:
@@ -220,12 +231,10 @@ def fit(result_dir: Path = typer.Argument(..., help="Directory written by `sphcu
     """
     if not result_dir.is_dir():
         _fail(f"{result_dir}: no such directory", 2)
-    from .identify.fit import FitError, fit_directory, verify_optimum
+    from .identify.fit import fit_directory, verify_optimum
     from .plots import fit_forces_plot, fit_plot
-    try:
+    with _exit_codes():
         body = fit_directory(result_dir)
-    except FitError as e:
-        _fail(str(e), 2)
     for w in body["warnings"]:
         _say(f"warning: {w}")
     for x in body["excluded"]:
@@ -258,7 +267,7 @@ def fit(result_dir: Path = typer.Argument(..., help="Directory written by `sphcu
              f"q = {body['weighted_q']:.4g}, χ² = {body['chi2_min']:.2g}; 68 % region "
              f"μ0 in [{m0:.3g}, {m1:.3g}], q in [{q0:.3g}, {q1:.3g}]")
     if verify:
-        with _progress(as_json) as progress:
+        with _exit_codes(result_dir), _progress(as_json) as progress:
             v = verify_optimum(result_dir, body, progress)
         if v["status"] == "complete":
             _say(f"verified at the optimum: Fc = {v['Fc']:.1f}, Ft = {v['Ft']:.1f} N/mm, "
@@ -304,11 +313,8 @@ def bench(suite: str = typer.Option("quick", "--suite",
         _fail(f"--engine: cpu or cuda, got {engine!r}", 2)
     from .bench.charts import all_charts
     from .bench.runner import run_suite
-    from .errors import Unavailable
-    try:
+    with _exit_codes():
         body = run_suite(suite, engine, say=_say, peer=peer)
-    except Unavailable as e:
-        _fail(str(e), 2)
     body["command"] = (f"sphcut bench --suite {suite} --engine {engine} --out {out}"
                        f"{'' if peer else ' --no-peer'}")
     out.mkdir(parents=True, exist_ok=True)
