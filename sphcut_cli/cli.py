@@ -231,7 +231,8 @@ def fit(result_dir: Path = typer.Argument(..., help="Directory written by `sphcu
     """
     if not result_dir.is_dir():
         _fail(f"{result_dir}: no such directory", 2)
-    from .identify.fit import fit_directory, verify_optimum
+    from .identify.fit import fit_directory
+    from .sweep import verify_optimum
     from .plots import fit_forces_plot, fit_plot
     with _exit_codes():
         body = fit_directory(result_dir)

@@ -241,3 +241,34 @@ def run_sweep(case, out_dir, shard=None, batch=0, retry_failed=False, progress=N
         if on_batch is not None:
             on_batch(batch_results)
     return results, done, elsewhere
+
+
+def verify_optimum(result_dir, body, progress=None):
+    """Re-simulate the sweep's case at the fitted (μ0, q) into DIR/verify/ and add the simulated
+    forces and Eq. (17) errors to the fit body (and fit.json). Here, in the sweep layer, so that
+    identify only reads results."""
+    import tomllib
+
+    from .case.load import validate
+    from .identify.fit import write_fit
+    from .identify.steady import steady_forces
+    from .identify.surface import relative_errors
+    from .results.h5 import read_result
+    from .simulate import run_case
+    manifest = json.loads((Path(result_dir) / "manifest.json").read_text())
+    case = validate(tomllib.loads(manifest["case_toml"]), source=f"{result_dir}/manifest.json")
+    name = f"{case.name}_verify_mu0-{body['mu0']:.4g}_q-{body['q']:.4g}"
+    (res,) = run_case(case, Path(result_dir) / "verify", progress=progress,
+                      points=[(body["mu0"], body["q"])], names=[name])
+    exp = body["experiment"]
+    verify = dict(file=str(res.path), status=res.status, failure_reason=res.failure_reason)
+    if res.status == "complete":
+        named = exp.get("steady_start_us")
+        _, hist, _ = read_result(res.path)
+        f = steady_forces(hist, None if named is None else named * 1e-6)
+        dfc, dft, df = relative_errors(f["Fc"], f["Ft"], exp["Fc_N_per_mm"], exp["Ft_N_per_mm"])
+        verify.update(Fc=f["Fc"], Ft=f["Ft"], err_Fc=float(dfc), err_Ft=float(dft),
+                      err_F=float(df))
+    body["verify"] = verify
+    write_fit(result_dir, body)
+    return verify

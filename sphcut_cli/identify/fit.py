@@ -94,29 +94,3 @@ def fit_directory(result_dir, query_points=QUERY_POINTS):
 def write_fit(result_dir, body):
     """DIR/fit.json, atomically."""
     return write_text_atomic(Path(result_dir) / "fit.json", json.dumps(body, indent=1))
-
-
-def verify_optimum(result_dir, body, progress=None):
-    """Re-simulate the sweep's case at the fitted (μ0, q) into DIR/verify/ and add the simulated
-    forces and Eq. (17) errors to the fit body (and fit.json)."""
-    import tomllib
-
-    from ..case.load import validate
-    from ..simulate import run_case
-    manifest = json.loads((Path(result_dir) / "manifest.json").read_text())
-    case = validate(tomllib.loads(manifest["case_toml"]), source=f"{result_dir}/manifest.json")
-    name = f"{case.name}_verify_mu0-{body['mu0']:.4g}_q-{body['q']:.4g}"
-    (res,) = run_case(case, Path(result_dir) / "verify", progress=progress,
-                      points=[(body["mu0"], body["q"])], names=[name])
-    exp = body["experiment"]
-    verify = dict(file=str(res.path), status=res.status, failure_reason=res.failure_reason)
-    if res.status == "complete":
-        named = exp.get("steady_start_us")
-        _, hist, _ = read_result(res.path)
-        f = steady_forces(hist, None if named is None else named * 1e-6)
-        dfc, dft, df = relative_errors(f["Fc"], f["Ft"], exp["Fc_N_per_mm"], exp["Ft_N_per_mm"])
-        verify.update(Fc=f["Fc"], Ft=f["Ft"], err_Fc=float(dfc), err_Ft=float(dft),
-                      err_F=float(df))
-    body["verify"] = verify
-    write_fit(result_dir, body)
-    return verify
