@@ -6,10 +6,10 @@ import numpy as np
 
 from . import __version__
 from .case.load import case_to_toml, simulated_toml
-from .engine import stepper
+from .engine import books, stepper
 from .engine.health import paired_particles
 from .identify.steady import steady_enough, steady_forces
-from .physics.layout import EPS, M, MAT, MAT_CP, PID, QHELD, RHO, T, VX, VY, WPL, X, Y
+from .physics.layout import EPS, PID, RHO, T, VX, VY, X, Y
 from .results.h5 import case_hash, write_result
 from .results.xdmf import write_xdmf
 from .scenes import build_scene
@@ -23,12 +23,6 @@ def make_engine(name, options):
         return CudaEngine(options)
     from .engine.cpu import CpuEngine
     return CpuEngine(options)
-
-
-def kinetic_energy(st, sel):
-    """½ Σ m v² of particles sel [J per m of depth]."""
-    s = st.s
-    return float(0.5 * (s[M, sel] * (s[VX, sel] ** 2 + s[VY, sel] ** 2)).sum())
 
 
 def snapshot_fields(st, sel, derived, body_of, density_scale=1.0):
@@ -91,9 +85,9 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
         derived = engine.derived(state)
         e = np.zeros((n_cases, 2))
         for c, sel in enumerate(groups):
-            kin, ela = kinetic_energy(st, sel), float(derived[2, sel].sum())
+            kin, ela = books.kinetic_energy(st, sel), books.elastic_energy(derived, sel)
             e[c] = kin + ela, scene.work_in(st, sel) if scene.work_in else 0.0
-            heat = float((st.s[M, sel] * st.mat[st.iv[MAT, sel], MAT_CP] * st.s[T, sel]).sum())
+            heat = books.heat_content(st, sel)
             if step == 0:
                 heat0[c] = heat
             if not active[c]:
@@ -109,8 +103,8 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
             for name, val in (("kinetic_energy", kin), ("internal_energy", ela),
                               ("paired_particles", paired_particles(st, sel, scene.dx,
                                                                     scene.limits)),
-                              ("plastic_work", float(st.s[WPL, sel].sum())),
-                              ("heat_to_boundary", float(st.s[QHELD, sel].sum())),
+                              ("plastic_work", books.plastic_work(st, sel)),
+                              ("heat_to_boundary", books.heat_to_boundary(st, sel)),
                               ("heat", heat - heat0[c])):
                 r.setdefault(name, []).append(val)
             for name, (_, fn) in scene.histories.items():

@@ -20,7 +20,7 @@ from .layout import (
 
 def make_rates_i(ph, options):
     F = ph.F
-    zero, one, half, four = F(0.0), F(1.0), F(0.5), F(4.0)
+    zero, half, four = F(0.0), F(0.5), F(4.0)
     big = F(1e30)
     kernel_pair = ph.kernel_pair
     artificial_viscosity, xsph_weight = ph.artificial_viscosity, ph.xsph_weight
