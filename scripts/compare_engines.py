@@ -35,8 +35,10 @@ def worker(kind, rows, seconds):
 
             from sphcut_cli.simulate import run_case
             t0 = time.perf_counter()
+            keep = os.environ.get("SPHCUT_KEEP")   # a directory to keep the result files in
             with tempfile.TemporaryDirectory() as tmp:
-                (res,) = run_case(case, tmp, plots=False)
+                (res,) = run_case(case, Path(keep) / f"rows{rows}" if keep else tmp,
+                                  plots=False)
             wall = time.perf_counter() - t0
             f = res.forces
             out = dict(status=res.status, n_particles=res.n_particles, n_steps=res.n_steps,
