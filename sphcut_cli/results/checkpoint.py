@@ -68,7 +68,12 @@ class Checkpointer:
                 if head.get("format") != FORMAT or head.get("key") != self.key:
                     return None
                 arrays = {k: z[f"state/{k}"] for k in STATE_ARRAYS}
-                if any(arrays[k].shape != getattr(state, k).shape for k in STATE_ARRAYS):
+                # the fields must match; the particles may be fewer (finished cases leave
+                # the batch)
+                if any(arrays[k].ndim != getattr(state, k).ndim
+                       or arrays[k].shape[:-1] != getattr(state, k).shape[:-1]
+                       or arrays[k].shape[-1] > getattr(state, k).shape[-1]
+                       for k in STATE_ARRAYS):
                     return None
                 job = {k[4:]: z[k] for k in z.files if k.startswith("job/")}
                 e0 = z["e0"]
