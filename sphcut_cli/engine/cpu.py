@@ -1,5 +1,6 @@
 """CPU engine: the step schedule (engine.schedule) as numba prange loops over the shared
 per-particle physics bodies."""
+import time
 from functools import lru_cache
 
 import numpy as np
@@ -72,7 +73,6 @@ class CpuEngine:
             nlist=np.zeros(self.lists.initial_capacity(n), dtype=np.int64),
             xref=np.zeros((2, n)), grid=g.int_params(), gf=g.float_params())
         self.spare = {k: np.empty_like(getattr(state, k)) for k in REORDERED}
-        self.due = True
 
     def _args(self, state, names, dt, t):
         a = self.arrays
@@ -81,19 +81,20 @@ class CpuEngine:
                 for k in names]
 
     def _run(self, item, state, dt, t):
+        t0 = time.perf_counter() if self.pass_time is not None else None
         if isinstance(item, Primitive):
             getattr(self, item.name)(state, dt, t)
         else:
             self.loops[item.name](*self._args(state, item.args, dt, t))
+        if t0 is not None and item.name != "rebuild":   # its parts are timed on their own
+            self.pass_time[item.name] = (self.pass_time.get(item.name, 0.0)
+                                         + time.perf_counter() - t0)
 
     def step(self, state, dt, t=0.0):
         """One midpoint predictor–corrector step from t to t + dt of every case in the batch,
         then the tool contact at t + dt (its forces act in the next step)."""
         for item in self.schedule:
-            if self.pass_time is None:
-                self._run(item, state, dt, t)
-            else:
-                self._timed(item, state, dt, t)
+            self._run(item, state, dt, t)
 
     def rates_at(self, state):
         """The rates of the current state (state.d): the step's passes up to the corrector,
@@ -104,15 +105,10 @@ class CpuEngine:
             self._run(item, state, 0.0, 0.0)
 
     def rebuild(self, state, dt, t):
-        a = self.arrays
-        if not self.due:
-            self.due = self.lists.drifted(neighbours.max_drift2(state.s, a["xref"]))
-        if self.due:
+        if self.lists.needs_rebuild(lambda: neighbours.max_drift2(state.s, self.arrays["xref"])):
             for item in self.rebuild_steps:
-                self._run(item, state, dt, t) if self.pass_time is None else \
-                    self._timed(item, state, dt, t)
+                self._run(item, state, dt, t)
             self.lists.rebuilt()
-            self.due = False
 
     def sort_by_cell(self, state, dt, t):
         a = self.arrays
@@ -129,14 +125,6 @@ class CpuEngine:
         total = neighbours.prefix_sum(a["count"], a["nstart"])
         if total > a["nlist"].shape[0]:
             a["nlist"] = np.zeros(self.lists.grown_capacity(total), dtype=np.int64)
-
-    def _timed(self, item, state, dt, t):
-        import time
-        t0 = time.perf_counter()
-        self._run(item, state, dt, t)
-        if item.name != "rebuild":   # its parts are timed on their own
-            self.pass_time[item.name] = (self.pass_time.get(item.name, 0.0)
-                                         + time.perf_counter() - t0)
 
     def profile(self, on=True):
         """Time each pass of the following steps into self.pass_time {name: s} (or stop)."""

@@ -87,7 +87,7 @@ class CudaEngine:
             drift=cuda.device_array(1, dtype=np.float64))
         self.blocks = (n + BLOCK - 1) // BLOCK
         self.cell_blocks = (n_cells + BLOCK - 1) // BLOCK
-        self.due = True
+        self.no_drift = np.zeros(1)
 
     def step(self, state, dt, t=0.0):
         """One predictor–corrector step of every case, then the contact at t + dt (as the CPU)."""
@@ -104,17 +104,19 @@ class CudaEngine:
         args = [scalars[a] if a in scalars else D[a] for a in item.args]
         getattr(self.k, item.name)[self.blocks, BLOCK](*args)
 
-    def rebuild(self, dt, t):
+    def _max_drift2(self):
+        """The largest squared drift on the device; one value back to the host a step (the
+        rebuild is decided there, since it may grow the lists)."""
         D = self.dev
-        if not self.due:
-            D["drift"].copy_to_device(np.zeros(1))
-            self.k.max_drift[self.blocks, BLOCK](D["s"], D["xref"], D["drift"])
-            self.due = self.lists.drifted(float(D["drift"].copy_to_host()[0]))
-        if self.due:
+        D["drift"].copy_to_device(self.no_drift)
+        self.k.max_drift[self.blocks, BLOCK](D["s"], D["xref"], D["drift"])
+        return float(D["drift"].copy_to_host()[0])
+
+    def rebuild(self, dt, t):
+        if self.lists.needs_rebuild(self._max_drift2):
             for item in self.rebuild_steps:
                 self._run(item, dt, t)
             self.lists.rebuilt()
-            self.due = False
 
     def sort_by_cell(self, dt, t):
         k, D, S, nb, b = self.k, self.dev, self.spare, self.blocks, BLOCK

@@ -110,8 +110,7 @@ def kernel_functions(options: PhysicsOptions, scan_threads: int):
     return kernels
 
 
-_TYPES = dict(f2=types.float64[:, ::1], i2=types.int64[:, ::1], f1=types.float64[::1],
-              i1=types.int64[::1], f=types.float64)
+_TYPES = dict(f2=F2, i2=I2, f1=F1, i1=I1, f=F)
 
 
 def signatures(options: PhysicsOptions):

@@ -21,6 +21,7 @@ class NeighbourLists:
     skin: float         # [m]
     dx: float           # lattice spacing [m]
     builds: int = 0     # rebuilds so far (the first included)
+    due: bool = True    # the next step rebuilds (the first one, or after a drift)
 
     @classmethod
     def for_state(cls, state):
@@ -39,8 +40,16 @@ class NeighbourLists:
         """True when the largest drift since the build (squared, m²) passes half the skin."""
         return max_drift2 > (0.5 * self.skin) ** 2 or not np.isfinite(max_drift2)
 
+    def needs_rebuild(self, max_drift2):
+        """Whether this step rebuilds: on the first step, else when max_drift2() (the engine's
+        largest squared drift since the build, m²) passes half the skin."""
+        if not self.due:
+            self.due = self.drifted(max_drift2())
+        return self.due
+
     def rebuilt(self):
         self.builds += 1
+        self.due = False
 
     def initial_capacity(self, n):
         """Room for n particles' lists: half again a lattice's π (radius/dx)² neighbours each

@@ -100,8 +100,9 @@ def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), 
                     on_failure(host, c, sel, t, fail)
             elif stop is not None and stop(c):
                 stats.cases[c] = CaseRun("complete", None, step)
-        finished = [c for c in range(n_cases) if active[c] and not _active(stats)[c]]
-        if finished and any(_active(stats)):
+        still = _active(stats)
+        finished = [c for c in range(n_cases) if active[c] and not still[c]]
+        if finished and any(still):
             state.keep(np.isin(host.iv[CASE], finished, invert=True))
             engine.prepare(state)
         if progress is not None:
