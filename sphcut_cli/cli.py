@@ -166,11 +166,15 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
           submit: bool = typer.Option(False, "--submit",
                                       help="With --slurm: submit the array and the fit, print "
                                            "the job ids."),
+          experiment: Optional[List[str]] = typer.Option(
+              None, "--experiment", help="With [[experiments]]: sweep this test's grid (default: "
+                                         "every test marked fit = true); repeatable."),
           as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout.")):
     """Simulate every (μ0, q) point of the case's grid, one result file per point.
 
     Points already complete in the output directory are skipped, so a sweep that was stopped
     resumes where it was; shards split the grid between jobs (e.g. a Slurm array: --slurm).
+    A case with [[experiments]] sweeps the grid at each fitted test's conditions, into DIR/<test>/.
     """
     case = _load(case_file, set_)
     if case.scene != "orthogonal_cut":
@@ -182,16 +186,23 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
         _slurm(case, out or Path("results") / case.name, shards, partition, time_limit,
                gpus_per_task, sbatch_option or [], submit, as_json)
         return
+    from .experiments import sweep_experiments
     from .sweep import run_sweep
     out = out or Path("results") / case.name
+    if experiment and not case.experiments:
+        _fail(f"--experiment: {case_file} has no [[experiments]]", 2)
 
     def announce(todo, done):
         _say(f"sweep {case.name}: {len(todo) + len(done)} point(s) in this shard, "
              f"{len(done)} already done, {len(todo)} to run → {out}")
     with _exit_codes(case_file), _progress(as_json) as progress:
-        results, done, elsewhere = run_sweep(
-            case, out, shard, batch, retry_failed, progress, on_batch=_print_results,
-            on_plan=announce, checkpoint_every_s=checkpoint_every or None, say=_say)
+        options = dict(shard=shard, batch=batch, retry_failed=retry_failed, progress=progress,
+                       on_batch=_print_results, checkpoint_every_s=checkpoint_every or None,
+                       say=_say)
+        if case.experiments:
+            results, done, elsewhere = sweep_experiments(case, out, experiment, **options)
+        else:
+            results, done, elsewhere = run_sweep(case, out, on_plan=announce, **options)
     failed = [r for r in results if r.status != "complete"]
     _say(f"sweep {case.name}: {len(results) - len(failed)} complete, {len(failed)} failed, "
          f"{len(done)} skipped (done before)")
@@ -231,18 +242,40 @@ def _slurm(case, out, shards, partition, time_limit, gpus_per_task, extra, submi
 def fit(result_dir: Path = typer.Argument(..., help="Directory written by `sphcut sweep`."),
         verify: bool = typer.Option(False, "--verify",
                                     help="Re-simulate at the optimum and report its errors."),
+        experiment: Optional[List[str]] = typer.Option(
+            None, "--experiment", help="Of a sweep of [[experiments]]: fit these tests jointly "
+                                       "(default: all those swept as fitted); repeatable."),
         as_json: bool = typer.Option(False, "--json", help="Print one JSON object on stdout.")):
     """Fit the cubic-spline error surface of a sweep and report the optimal μ0 and q.
 
     Writes DIR/fit.json, DIR/fit-surface.png (the error surface with the samples and the optimum)
-    and DIR/fit-forces.png (force histories, measured against simulated).
+    and DIR/fit-forces.png (force histories, measured against simulated). Of a sweep of several
+    tests, the joint fit: DIR/fit.json (or DIR/fit-<A>+<B>.json for the tests named) and its
+    surface, each test's residuals printed.
     """
     if not result_dir.is_dir():
         _fail(f"{result_dir}: no such directory", 2)
     from .identify.fit import fit_directory
-    from .identify.report import report_lines, verification_line
+    from .identify.joint import fit_experiments, is_experiments_directory
+    from .identify.report import report_lines, test_lines, verification_line
     from .sweep import verify_optimum
     from .plots import fit_forces_plot, fit_plot
+    if is_experiments_directory(result_dir):
+        if verify:
+            _fail("--verify: not for a joint fit (verify one test: sphcut fit DIR/<test> "
+                  "--verify)", 2)
+        with _exit_codes():
+            body = fit_experiments(result_dir, experiment)
+        for line in report_lines(body) + test_lines(body):
+            _say(line)
+        out = Path(body["file"])
+        plot = fit_plot(body, out.with_name(out.stem + "-surface.png"))
+        _say(f"→ {out}, {plot}")
+        if as_json:
+            print(json.dumps(body))
+        return
+    if experiment:
+        _fail(f"--experiment: {result_dir} is not a sweep of [[experiments]]", 2)
     with _exit_codes():
         body = fit_directory(result_dir)
     for line in report_lines(body):
@@ -350,3 +383,6 @@ class _LogProgress:
 
 if __name__ == "__main__":
     app()
+
+
+from . import cli_predict  # noqa: E402,F401  (registers `sphcut predict`)

@@ -10,7 +10,11 @@ import tomli_w
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from .models import SCENES
+from .models import CutCase
+from .validation_scenes import HeatCase, PlateCase, RingsCase
+
+SCENES = {"orthogonal_cut": CutCase, "oscillating_plate": PlateCase, "rings": RingsCase,
+          "heat_step": HeatCase, "heat_contact": HeatCase}
 
 
 class CaseError(Exception):
@@ -168,7 +172,7 @@ def case_to_toml(case):
 
 # sections that do not change what a run computes: a corrected measurement or a grown grid keeps
 # the results already simulated
-NOT_SIMULATED = ("experiment", "sweep")
+NOT_SIMULATED = ("experiment", "experiments", "sweep")
 
 
 def simulated_toml(case):

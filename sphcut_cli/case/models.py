@@ -223,6 +223,27 @@ def refuse_if_too_big(n_particles, key, value):
                          f"need {need / 1e9:.3g} GB; this machine has {have / 1e9:.3g} GB")
 
 
+class MeasuredCut(Experiment):
+    """One measured test of [[experiments]]: its own cutting conditions, which replace the case's
+    cut.speed_m_per_min, cut.depth_mm and tool.edge_radius_mm, and its forces."""
+    name: Annotated[str, Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_.+-]+$")]
+    speed_m_per_min: Positive
+    depth_mm: Positive
+    edge_radius_mm: NonNegative
+    # true: `sweep` runs the grid at its conditions and `fit` fits to it; false: predicted only
+    fit: bool = True
+
+
+def _first_message(err):
+    """The message of a validation error without pydantic's framing."""
+    errors = getattr(err, "errors", None)
+    if callable(errors):
+        e = errors()[0]
+        where = ".".join(str(x) for x in e["loc"])
+        return f"{where + ': ' if where else ''}{e['msg'].removeprefix('Value error, ')}"
+    return str(err)
+
+
 class Output(Section):
     history_rows: Annotated[int, Field(ge=1, le=1_000_000)] = 200
     snapshots: Annotated[int, Field(ge=0, le=10_000)] = 5
@@ -250,6 +271,7 @@ class CutCase(CaseBase):
     friction: Friction = Friction()
     sweep: Sweep = Sweep()
     experiment: Optional[Experiment] = None
+    experiments: list[MeasuredCut] = []
 
     @model_validator(mode="after")
     def _geometry(self):
@@ -286,96 +308,35 @@ class CutCase(CaseBase):
                 f"particles see a sharp edge"), stacklevel=2)
         return self
 
+    @model_validator(mode="after")
+    def _experiments(self):
+        names = [e.name for e in self.experiments]
+        if len(set(names)) != len(names):
+            twice = next(n for n in names if names.count(n) > 1)
+            raise ValueError(f"experiments: names must be distinct, {twice!r} is given twice")
+        if self.experiments and self.experiment is not None:
+            raise ValueError("experiment: give one [experiment] (at the case's own cut) or "
+                             "[[experiments]] (each at its own conditions), not both")
+        for k, e in enumerate(self.experiments):
+            try:
+                self.for_experiment(e)
+            except ValueError as err:   # the test's conditions break the geometry's limits
+                raise ValueError(f"experiments[{k}] ({e.name}): {_first_message(err)}") from None
+        return self
+
+    def for_experiment(self, e):
+        """This case at the conditions of measured test e, fitted to its forces alone: named
+        <case>-<test>, one [experiment], no [[experiments]]."""
+        body = self.model_dump(exclude={"experiments"})
+        body["name"] = f"{self.name}-{e.name}"
+        body["cut"].update(speed_m_per_min=e.speed_m_per_min, depth_mm=e.depth_mm)
+        body["tool"]["edge_radius_mm"] = e.edge_radius_mm
+        body["experiment"] = e.model_dump(include=set(Experiment.model_fields))
+        return CutCase.model_validate(body, strict=False)
+
     def particles(self):
         """Particles of one case: the workpiece lattice, and the tool's when it is thermal."""
         wp = self.workpiece
         dx = wp.height_mm / (wp.particles_over_height - 1)
         n = wp.particles_over_height * (wp.length_mm / dx + 1)
         return n * (1 + 0.6 * self.tool.thermal)
-
-
-class Plate(Section):
-    length_m: Positive = 0.2
-    thickness_m: Positive = 0.02
-    particles_over_thickness: Annotated[int, Field(ge=3)] = 10
-    clamp_length_fraction: Annotated[float, Field(gt=0, le=1)] = 0.25
-    tip_speed_fraction: Annotated[float, Field(gt=0, le=0.2)] = 0.01
-    end_time_s: Positive = 0.3
-    # the held rows within 2h of the clamp face move as odd images of the plate (physics.ghosts),
-    # so that the displacement vanishes on the face; false: they stay at rest, and the plate is
-    # held on its first held row, half a spacing behind the face
-    clamp_face_images: bool = True
-    material: ElasticMaterial
-
-
-class PlateCase(CaseBase):
-    scene: Literal["oscillating_plate"]
-    plate: Plate
-
-    @model_validator(mode="after")
-    def _size(self):
-        p = self.plate
-        dx = p.thickness_m / (p.particles_over_thickness - 1)
-        n = p.particles_over_thickness * (p.length_m * (1 + p.clamp_length_fraction) / dx + 1)
-        refuse_if_too_big(n, "plate.particles_over_thickness", p.particles_over_thickness)
-        return self
-
-
-class Rings(Section):
-    inner_radius_m: Positive = 0.03
-    outer_radius_m: Positive = 0.04
-    centre_offset_m: Positive = 0.041
-    speed_m_per_s: Positive = 238.0
-    spacing_m: Positive = 0.5e-3
-    end_time_s: Positive = 4e-4
-    material: ElasticMaterial
-
-    @model_validator(mode="after")
-    def _ring(self):
-        if self.inner_radius_m >= self.outer_radius_m:
-            raise ValueError(f"inner_radius_m: must be < outer_radius_m ({self.outer_radius_m}),"
-                             f" got {self.inner_radius_m}")
-        return self
-
-
-class RingsCase(CaseBase):
-    scene: Literal["rings"]
-    rings: Rings
-
-    @model_validator(mode="after")
-    def _size(self):
-        r = self.rings
-        n = 2 * math.pi * (r.outer_radius_m ** 2 - r.inner_radius_m ** 2) / r.spacing_m ** 2
-        refuse_if_too_big(n, "rings.spacing_m", r.spacing_m)
-        return self
-
-
-class Heat(Section):
-    length_m: Positive = 1e-3
-    width_m: Positive = 0.1e-3
-    spacing_m: Positive = 10e-6
-    end_time_s: Positive = 5e-3
-    initial_temperature_K: Positive = 300.0
-    face_temperature_K: Positive = 1300.0
-    material: ThermalMaterial
-    second_material: Optional[ThermalMaterial] = None
-    second_temperature_K: Positive = 300.0
-
-
-class HeatCase(CaseBase):
-    scene: Literal["heat_step", "heat_contact"]
-    heat: Heat
-
-    @model_validator(mode="after")
-    def _second(self):
-        if self.scene == "heat_contact" and self.heat.second_material is None:
-            raise ValueError("heat.second_material: required for scene 'heat_contact'")
-        h = self.heat
-        n = 2 * (h.length_m / h.spacing_m + 1) * (h.width_m / h.spacing_m + 1)
-        refuse_if_too_big(n, "heat.spacing_m", h.spacing_m)
-        return self
-
-
-SCENES = {"orthogonal_cut": CutCase, "oscillating_plate": PlateCase, "rings": RingsCase,
-          "heat_step": HeatCase, "heat_contact": HeatCase}
-Case = Union[CutCase, PlateCase, RingsCase, HeatCase]

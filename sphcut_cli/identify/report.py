@@ -46,3 +46,41 @@ def verification_line(v):
                 f"δFc = {100 * v['err_Fc']:.1f} %, δFt = {100 * v['err_Ft']:.1f} % "
                 f"→ {v['file']}")
     return f"verification run {v['status']}: {v['failure_reason']}"
+
+
+def test_lines(body):
+    """A line per measured test of a fit: measured forces, those of the δF̂ optimum and, with the
+    weighted fit, those of its optimum with the pulls (F − F_exp)/σ."""
+    out = []
+    for t in body.get("tests", []):
+        line = (f"  {t['name'] or body['case_name']}: measured Fc = {t['Fc_exp']:.1f} ± "
+                f"{t['Fc_uncertainty']:.1f}, Ft = {t['Ft_exp']:.1f} ± {t['Ft_uncertainty']:.1f} "
+                f"N/mm; δF̂ optimum Fc = {t['Fc']:.1f}, Ft = {t['Ft']:.1f} (δFc = "
+                f"{100 * t['err_Fc']:.1f} %, δFt = {100 * t['err_Ft']:.1f} %)")
+        if "weighted_Fc" in t:
+            line += (f"; weighted optimum Fc = {t['weighted_Fc']:.1f}, Ft = "
+                     f"{t['weighted_Ft']:.1f} (pulls {t['pull_Fc']:+.1f}σ, {t['pull_Ft']:+.1f}σ)")
+        out.append(line)
+    return out
+
+
+def prediction_lines(body):
+    """What `sphcut predict` prints: the law, then a line per test."""
+    out = [f"law: {body['law']['line']}"]
+    for t in body["tests"]:
+        head = f"  {t['name']} ({'fitted' if t['fitted'] else 'predicted'}, " \
+               f"{t['speed_m_per_min']:g} m/min, edge {1000 * t['edge_radius_mm']:.1f} µm): "
+        if "Fc" not in t:
+            out.append(head + f"{t['status']}: {t['failure_reason']}")
+            continue
+        cells = []
+        for k in ("Fc", "Ft"):
+            cell = (f"{k} {t[k]:.1f} ± {t[k + '_sem']:.1f} against {t[k + '_N_per_mm']:.1f} ± "
+                    f"{t.get(k + '_uncertainty_N_per_mm', 0.0):.1f} ({100 * t['dev_' + k]:+.1f} %")
+            cell += f", {t['pull_' + k]:+.1f}σ)" if t["pull_" + k] is not None else ")"
+            if body["band"]:
+                lo, hi = t[k + "_band"]
+                cell += f" band {lo:.1f}–{hi:.1f}"
+            cells.append(cell)
+        out.append(head + "; ".join(cells) + " N/mm")
+    return out

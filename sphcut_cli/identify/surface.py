@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.interpolate import CloughTocher2DInterpolator, RectBivariateSpline
 from scipy.optimize import minimize, minimize_scalar
+from scipy.stats import chi2 as chi2_dist
 
 from .response import degree_for, response_surface
 
@@ -89,6 +90,9 @@ class Optimum:
     # lies outside it, no (μ0, q) of the grid reaches it (a warning says by how much)
     Fc_span: tuple = ()
     Ft_span: tuple = ()
+    # each measured test: its forces measured and fitted (at the δF̂ optimum and, with the
+    # weighted fit, at its optimum, with the pulls (F − F_exp)/σ), its σ and its grid's span
+    tests: list = field(default_factory=list)
 
 
 def out_of_reach(name, values, measured):
@@ -147,10 +151,11 @@ def _extent(mq, qq, inside):
     return span(mq, inside.any(axis=1)), span(qq, inside.any(axis=0))
 
 
-def weighted_fit(fc, ft, Fc_exp, Ft_exp, sigma_Fc, sigma_Ft, mq, qq):
-    """(μ0, q, χ²_min, μ0 interval, q interval) of χ² on the force models fc, ft."""
+def weighted_fit(terms, mq, qq):
+    """(μ0, q, χ²_min, μ0 interval, q interval) of χ² = Σ ((f(μ0, q) − F_exp)/σ)² over the
+    (force model f, measured F_exp, σ) of terms."""
     def chi2(m, qv):
-        return ((fc(m, qv) - Fc_exp) / sigma_Fc) ** 2 + ((ft(m, qv) - Ft_exp) / sigma_Ft) ** 2
+        return sum(((f(m, qv) - measured) / sigma) ** 2 for f, measured, sigma in terms)
     best, (i, j), grid = _minimise(chi2, mq, qq)
     low = chi2(best[0], best[1])
     inside = grid <= low + DELTA_CHI2_68
@@ -159,16 +164,38 @@ def weighted_fit(fc, ft, Fc_exp, Ft_exp, sigma_Fc, sigma_Ft, mq, qq):
     return float(best[0]), float(best[1]), float(low), m_int, q_int
 
 
+@dataclass(frozen=True)
+class Measurement:
+    """One measured test and the grid forces simulated at its conditions (N/mm)."""
+    name: str
+    Fc: np.ndarray          # [i, j] at (mu0[i], q[j])
+    Ft: np.ndarray
+    Fc_exp: float
+    Ft_exp: float
+    uncertainty: tuple = (0.0, 0.0)    # the measured forces' standard uncertainties
+
+
 def fit_surface(mu0, q, Fc, Ft, Fc_exp, Ft_exp, valid=None, query_points=QUERY_POINTS,
                 uncertainty=(0.0, 0.0)):
     """The optimum (μ0, q) of the error surface of grid forces Fc[i, j], Ft[i, j]; valid[i, j]
     marks the points that have forces (default: all); uncertainty: the measured forces'
     standard uncertainties (N/mm), for the weighted fit."""
+    one = Measurement("", np.asarray(Fc, float), np.asarray(Ft, float), Fc_exp, Ft_exp,
+                      tuple(uncertainty))
+    return fit_measurements(mu0, q, [one], valid, query_points)
+
+
+def fit_measurements(mu0, q, tests, valid=None, query_points=QUERY_POINTS):
+    """The optimum (μ0, q) for several measured tests at once, each with its own grid forces.
+
+    δF̂ of several tests is the root mean square of their Eq. (17) δF̂ (the paper's δF̂ for one:
+    each test weighs alike, whatever its forces' size); χ² sums every test's two forces, each by
+    its own σ. valid[i, j]: the points that have forces in every test (default: all)."""
     mu0, q = np.asarray(mu0, float), np.asarray(q, float)
-    Fc, Ft = np.asarray(Fc, float), np.asarray(Ft, float)
-    valid = np.ones(Fc.shape, bool) if valid is None else np.asarray(valid, bool)
+    valid = np.ones(tests[0].Fc.shape, bool) if valid is None else np.asarray(valid, bool)
     if len(mu0) < 2 or len(q) < 2:
         raise ValueError("the grid needs at least 2 values of μ0 and of q")
+    joint = len(tests) > 1
     warnings = []
     if valid.all():
         kind = f"bicubic interpolating spline (orders {min(3, len(mu0) - 1)}, {min(3, len(q) - 1)})"
@@ -181,18 +208,26 @@ def fit_surface(mu0, q, Fc, Ft, Fc_exp, Ft_exp, valid=None, query_points=QUERY_P
         kind = "Clough–Tocher piecewise cubic over the available points"
         warnings.append(f"{(~valid).sum()} grid point(s) excluded: the surface is a "
                         f"Clough–Tocher interpolant of the other {valid.sum()}")
-    _, _, err = relative_errors(Fc, Ft, Fc_exp, Ft_exp)
-    spans = tuple((float(F[valid].min()), float(F[valid].max())) for F in (Fc, Ft))
-    warnings += [w for w in (out_of_reach(n, F[valid], e)
-                             for n, F, e in (("Fc", Fc, Fc_exp), ("Ft", Ft, Ft_exp))) if w]
+    errs = [relative_errors(t.Fc, t.Ft, t.Fc_exp, t.Ft_exp)[2] for t in tests]
+    err = np.sqrt(np.mean(np.square(errs), axis=0)) if joint else errs[0]
+    rows = [dict(name=t.name, Fc_exp=t.Fc_exp, Ft_exp=t.Ft_exp,
+                 Fc_uncertainty=t.uncertainty[0], Ft_uncertainty=t.uncertainty[1],
+                 Fc_span=(float(t.Fc[valid].min()), float(t.Fc[valid].max())),
+                 Ft_span=(float(t.Ft[valid].min()), float(t.Ft[valid].max()))) for t in tests]
+    for t in tests:
+        for n, F, e in (("Fc", t.Fc, t.Fc_exp), ("Ft", t.Ft, t.Ft_exp)):
+            w = out_of_reach(n, F[valid], e)
+            if w:
+                warnings.append(f"{t.name}: {w}" if joint else w)
     surface = interpolant(mu0, q, np.where(valid, err, 0.0), valid)
     mq = np.linspace(mu0[0], mu0[-1], query_points)
     qq = np.linspace(q[0], q[-1], query_points)
     best, (i, j), grid = _minimise(surface, mq, qq)
-    fc_of = interpolant(mu0, q, np.where(valid, Fc, 0.0), valid)
-    ft_of = interpolant(mu0, q, np.where(valid, Ft, 0.0), valid)
-    fc, ft = fc_of(best[0], best[1]), ft_of(best[0], best[1])
-    dfc, dft, _ = relative_errors(fc, ft, Fc_exp, Ft_exp)
+    for t, row in zip(tests, rows):
+        fc = interpolant(mu0, q, np.where(valid, t.Fc, 0.0), valid)(best[0], best[1])
+        ft = interpolant(mu0, q, np.where(valid, t.Ft, 0.0), valid)(best[0], best[1])
+        dfc, dft, df = relative_errors(fc, ft, t.Fc_exp, t.Ft_exp)
+        row.update(Fc=fc, Ft=ft, err_Fc=float(dfc), err_Ft=float(dft), err_F=float(df))
     masked = np.where(valid, err, np.inf)
     si, sj = np.unravel_index(np.argmin(masked), masked.shape)
     degree = degree_for(mu0, q, valid)
@@ -203,21 +238,45 @@ def fit_surface(mu0, q, Fc, Ft, Fc_exp, Ft_exp, valid=None, query_points=QUERY_P
                         "response surface needs 9, with 3 values of each constant): no "
                         "identified intervals and no weighted fit")
     else:
-        (rc, sc), (rt, st) = (response_surface(mu0, q, F, valid, degree) for F in (Fc, Ft))
         model = (f"{'cubic' if degree == 3 else 'quadratic'} response surface, "
                  f"{(degree + 1) * (degree + 2) // 2} terms from {valid.sum()} points")
-        noise = float(np.hypot(sc / Fc_exp, st / Ft_exp))   # δF̂ of one run, from the scatter
+        terms, noises = [], []
+        for t, row in zip(tests, rows):
+            (rc, sc), (rt, st) = (response_surface(mu0, q, F, valid, degree) for F in (t.Fc, t.Ft))
+            noises.append(np.hypot(sc / t.Fc_exp, st / t.Ft_exp))   # δF̂ of one run
+            row.update(sigma_Fc=float(np.hypot(sc, t.uncertainty[0])),
+                       sigma_Ft=float(np.hypot(st, t.uncertainty[1])), models=(rc, rt))
+            terms += [(rc, t.Fc_exp, row["sigma_Fc"]), (rt, t.Ft_exp, row["sigma_Ft"])]
+        noise = float(np.sqrt(np.mean(np.square(noises))) if joint else noises[0])
         m_int, q_int = _extent(mq, qq, grid <= grid[i, j] + noise)
-        sigma = (float(np.hypot(sc, uncertainty[0])), float(np.hypot(st, uncertainty[1])))
-        if min(sigma) > 0:
-            weighted = weighted_fit(rc, rt, Fc_exp, Ft_exp, *sigma, mq, qq)
-            if weighted[2] > CHI2_95:
+        sigma = tuple(float(np.sqrt(np.mean([r[k] ** 2 for r in rows])) if joint else rows[0][k])
+                      for k in ("sigma_Fc", "sigma_Ft"))
+        if all(r[k] > 0 for r in rows for k in ("sigma_Fc", "sigma_Ft")):
+            weighted = weighted_fit(terms, mq, qq)
+            limit = CHI2_95 if not joint else float(chi2_dist.ppf(0.95, 2 * len(tests)))
+            if weighted[2] > limit:
                 warnings.append(f"weighted fit: χ² = {weighted[2]:.3g} at its best point: no "
                                 f"(μ0, q) on the grid reproduces the measured forces within "
                                 f"their scatter, so its region only shows where the grid "
                                 f"comes closest")
-    return Optimum(float(best[0]), float(best[1]), surface(best[0], best[1]), float(dfc),
-                   float(dft), fc, ft, float(mq[i]), float(qq[j]), float(grid[i, j]),
+    for row in rows:
+        rc, rt = row.pop("models", (None, None))
+        if rc is not None and weighted[0] is not None:
+            wfc, wft = rc(weighted[0], weighted[1]), rt(weighted[0], weighted[1])
+            row.update(weighted_Fc=wfc, weighted_Ft=wft,
+                       pull_Fc=(wfc - row["Fc_exp"]) / row["sigma_Fc"],
+                       pull_Ft=(wft - row["Ft_exp"]) / row["sigma_Ft"])
+    if joint:   # the tests' root mean squares; each test's forces are in `tests`
+        fc = ft = None
+        dfc, dft = (float(np.sqrt(np.mean([r[k] ** 2 for r in rows])))
+                    for k in ("err_Fc", "err_Ft"))
+        spans = ((), ())
+    else:
+        r = rows[0]
+        fc, ft, dfc, dft, spans = r["Fc"], r["Ft"], r["err_Fc"], r["err_Ft"], \
+            (r["Fc_span"], r["Ft_span"])
+    return Optimum(float(best[0]), float(best[1]), surface(best[0], best[1]), dfc,
+                   dft, fc, ft, float(mq[i]), float(qq[j]), float(grid[i, j]),
                    float(mu0[si]), float(q[sj]), float(err[si, sj]), kind, warnings,
                    noise, m_int, q_int, *sigma, *weighted, model,
-                   valley(surface, mq, qq, grid), *spans), surface
+                   valley(surface, mq, qq, grid), *spans, tests=rows), surface

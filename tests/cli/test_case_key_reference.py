@@ -6,7 +6,7 @@ from pathlib import Path
 
 from pydantic import BaseModel
 
-from sphcut_cli.case import models
+from sphcut_cli.case import load, models
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "case-keys.md"
 
@@ -23,7 +23,7 @@ def leaf_keys(model, prefix=""):
 
 
 def test_every_case_key_is_in_the_reference_and_every_listed_key_exists():
-    keys = {k for cls in set(models.SCENES.values()) for k in leaf_keys(cls)}
+    keys = {k for cls in set(load.SCENES.values()) for k in leaf_keys(cls)}
     text = DOC.read_text()
     body = text.split("## Every case", 1)[1]
     listed = set(re.findall(r"`([a-z_][a-z0-9_]*(?:\.[A-Za-z0-9_]+)*)`", body))
