@@ -7,7 +7,8 @@ import numpy as np
 from . import __version__
 from .case.load import case_to_toml, simulated_toml
 from .engine import books, stepper
-from .engine.health import paired_particles
+from .engine.health import case_index, paired_particles
+from .engine.separation import initial_bonds
 from .identify.steady import steady_enough, steady_forces
 from .physics.layout import EPS, PID, RHO, T, VX, VY, X, Y
 from .results.h5 import case_hash, write_result
@@ -139,9 +140,10 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
                                   *_job_codec(rows, snaps, heat0, energy0, last_good))
     planned_end_s = scene.n_steps * scene.dt
     stop = steady_stop(case, rows, stop_when_steady, planned_end_s)
+    bonds = [initial_bonds(state, sel, scene.dx) for sel in case_index(state, n_cases)]
     stats = stepper.run(engine, state, scene.dt, scene.n_steps, n_rows, observe, scene.dx,
                         limits=scene.limits, progress=progress, on_failure=on_failure,
-                        checkpoint=checkpoint, stop=stop)
+                        checkpoint=checkpoint, stop=stop, bonds=bonds)
     units = {"time": "s", "kinetic_energy": "J/m", "internal_energy": "J/m",
              "plastic_work": "J/m", "viscous_work": "J/m", "energy_balance": "J/m",
              "artificial_stress_work": "J/m", "heat": "J/m", "paired_particles": "1",

@@ -85,6 +85,9 @@ class Cut(Section):
     stop_when_steady: Optional[bool] = None
     steady_window_mm: Positive = 0.25
     steady_tolerance: Annotated[float, Field(gt=0, lt=1)] = 0.05
+    # the workpiece is counted in pieces (particles within 1.5 dx linked); a piece split off
+    # from it with more particles than this stops the cut (single particles do spall at the edge)
+    max_detached_particles: Annotated[int, Field(ge=0)] = 10
 
 
 class Friction(Section):
@@ -191,6 +194,9 @@ class Numerics(Section):
     # with the books kept, a run stops once the booked energy exceeds the initial energy and the
     # work put in by this fraction (they close to 2 % or better in every run measured)
     books_margin: Annotated[float, Field(gt=0, le=1)] = 0.05
+    # an elastic body (plate, ring) stops as come apart where the strain of a particle's
+    # neighbourhood exceeds what its stress carries by this much (engine.separation)
+    max_unborne_strain: Annotated[float, Field(gt=0)] = 0.15
     gradient_correction: bool = False
     return_rtol: Annotated[float, Field(gt=0, lt=1e-2)] = 1e-10
     return_max_iterations: Annotated[int, Field(ge=1, le=1000)] = 50

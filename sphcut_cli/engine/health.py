@@ -32,6 +32,14 @@ class HealthLimits:
     # a particle this deep inside the rigid tool (× dx) is escaping through it: the penalty
     # cannot hold it (speed or load too high for α_c m/dt²)
     max_penetration_fraction: float = 0.5
+    # elastic bodies must stay whole (engine.separation): strain of a particle's neighbourhood
+    # that its stress does not carry, above this, is a body coming apart (measured: ≤ 0.09 in
+    # the sound plate and rings, 0.14 in the plate that tears at its clamp 0.04 s in, 0.26 in
+    # the fine rings just before their particles pair); None: not checked
+    max_unborne_strain: float = 0.15
+    # a plastic body (the cut's workpiece) counted in pieces: a piece besides the largest with
+    # more particles than this is a chip or workpiece come apart; None: not checked
+    max_detached_particles: int = None
 
 
 @dataclass
@@ -57,8 +65,9 @@ def _describe(st, idx):
     return pts + more
 
 
-def check_case(st, sel, grid, dx, limits, energy, energy_budget, t, step):
-    """The first failing check for the particles sel of one case, or None."""
+def check_case(st, sel, grid, dx, limits, energy, energy_budget, t, step, bonds=None):
+    """The first failing check for the particles sel of one case, or None; bonds: the case's
+    elastic bonds at the start (separation.initial_bonds), for the separation check."""
     s, iv = st.s, st.iv
     bad = ~np.isfinite(s[:N_INTEGRATED, sel])
     if bad.any():
@@ -101,12 +110,37 @@ def check_case(st, sel, grid, dx, limits, energy, energy_budget, t, step):
                        f" dx (nearest {dmin / dx:.3g} dx) at {len(idx)} particle(s), the "
                        f"signature of tensile instability: {_describe(st, idx)}",
                        t, step, _where(st, idx))
+    apart = _separation(st, sel, dx, limits, bonds, t, step)
+    if apart is not None:
+        return apart
     margin = limits.books_margin if limits.booked else limits.energy_growth
     if energy_budget > 0 and energy > (1.0 + margin) * energy_budget:
         what = "booked energy" if limits.booked else "mechanical energy"
         return Failure("energy_growth", f"{what} {energy:.4g} J/m exceeds the "
                        f"{energy_budget:.4g} J/m put in by more than {100 * margin:.0f} %",
                        t, step)
+    return None
+
+
+def _separation(st, sel, dx, limits, bonds, t, step):
+    """The separation failure of one case (engine.separation), or None."""
+    from .separation import pieces, unborne_strain
+    if bonds is not None and limits.max_unborne_strain is not None:
+        idx, strain = unborne_strain(st, sel, bonds)
+        torn = strain > limits.max_unborne_strain
+        if torn.any():
+            idx = idx[torn][np.argsort(-strain[torn])]
+            return Failure("separation", f"the body is coming apart: the stress carries "
+                           f"{strain.max():.3g} less strain than the particles' neighbourhood "
+                           f"shows (limit {limits.max_unborne_strain}) at {len(idx)} particle(s), "
+                           f"worst {_describe(st, idx)}", t, step, _where(st, idx))
+    if limits.max_detached_particles is not None:
+        sizes, body, label = pieces(st, sel, dx)
+        if len(sizes) > 1 and sizes[1] > limits.max_detached_particles:
+            idx = body[label == 1]
+            return Failure("separation", f"a piece of {sizes[1]} particles has split off (more "
+                           f"than {limits.max_detached_particles}; {len(sizes)} pieces): "
+                           f"{_describe(st, idx)}", t, step, _where(st, idx))
     return None
 
 

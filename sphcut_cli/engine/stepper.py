@@ -38,7 +38,7 @@ def output_steps(n_steps, n_rows):
 
 
 def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), progress=None,
-        on_failure=None, checkpoint=None, stop=None):
+        on_failure=None, checkpoint=None, stop=None, bonds=None):
     """Advance state for n_steps of dt; call observe(host, t, step, active, groups) at each row,
     groups being the particle indices of each case.
 
@@ -50,7 +50,7 @@ def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), 
     save to it whenever it is due; a resumed run takes the same steps as an uninterrupted one.
     stop(case) → True ends a sound case early, at an output row (complete, stopped_at_step set).
     A case that has failed or stopped leaves the batch: its particles are dropped, and the
-    rest go on without them.
+    rest go on without them. bonds: each case's elastic bonds at the start (separation), or None.
     """
     n_cases = state.grid.n_cases
     stats = RunStats(cases=[CaseRun() for _ in range(n_cases)])
@@ -93,7 +93,7 @@ def run(engine, state, dt, n_steps, n_rows, observe, dx, limits=HealthLimits(), 
             if not active[c]:
                 continue
             fail = check_case(host, sel, state.grid, dx, limits, energy[c], e0[c] + work_in[c],
-                              t, step)
+                              t, step, None if bonds is None else bonds[c])
             if fail is not None:
                 stats.cases[c] = CaseRun("failed", fail)
                 if on_failure is not None:

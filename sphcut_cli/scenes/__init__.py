@@ -14,6 +14,10 @@ def build_scene(case, points=None):
     if scene.options.energy_books and scene.options.mechanics:
         scene.limits = replace(scene.limits, booked=True,
                                books_margin=case.numerics.books_margin)
+    scene.limits = replace(scene.limits, max_unborne_strain=case.numerics.max_unborne_strain)
+    if case.scene == "orthogonal_cut":
+        scene.limits = replace(scene.limits,
+                               max_detached_particles=case.cut.max_detached_particles)
     if case.numerics.stop_on_pairing is not None:
         scene.limits = replace(scene.limits, spacing_fatal=case.numerics.stop_on_pairing)
     return scene

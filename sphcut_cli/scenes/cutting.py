@@ -16,6 +16,7 @@ from ..physics.layout import (
 )
 from ..physics.records import LAW_COULOMB, LAW_TEMPERATURE, friction_laws
 from ..engine.health import HealthLimits
+from ..engine.separation import pieces
 from .common import (
     artificial_stress_options, Scene, material_row, numerics_record,
 )
@@ -138,16 +139,16 @@ def build(case, points=None):
         rho=np.tile(rho1, B), mass=np.tile(rho1 * dx * dx, B), T=np.full(B * n1, T_ref),
         material=np.tile(material, B), flags=np.tile(flags, B),
         case=np.repeat(np.arange(B), n1), mat=mat, num=num, box=box, dx=dx, dt=dt,
-        n_steps=n_steps, options=options, n_cases=B, histories=_histories(speed),
+        n_steps=n_steps, options=options, n_cases=B, histories=_histories(speed, dx),
         case_params=[{"mu0": float(mu0), "q": float(q)} for mu0, q in points],
         body=np.tile(material, B), tool=tool, friction=friction_laws_of(case, points),
         work_in=lambda st, sel: speed * float(st.cont[IMPX, sel].sum()),
         limits=HealthLimits(spacing_fatal=False), density_scale=scale)
 
 
-def _histories(speed):
+def _histories(speed, dx):
     """Fc, Ft as interval averages (the impulse change since the last row, N/mm), from the
-    impulse sums recorded before them; the contact energies (J/m)."""
+    impulse sums recorded before them; the contact energies (J/m); the workpiece's pieces."""
     def impulse(component):
         return lambda st, sel, t, past: float(st.cont[component, sel].sum())
 
@@ -169,6 +170,16 @@ def _histories(speed):
             return last["split"][face][force]
         return f
 
+    def piece(which):
+        def f(st, sel, t, past):
+            key = (t, int(sel[0]), len(sel))
+            if last.get("pieces_key") != key:
+                last.update(pieces_key=key, sizes=pieces(st, sel, dx)[0])
+            sizes = last["sizes"]
+            return float(len(sizes)) if which == "count" else \
+                float(sizes[1] if len(sizes) > 1 else 0)
+        return f
+
     faces = {f"{force}_{face}": ("N/mm", on_face(face, force))
              for face in FACES for force in ("Fc", "Ft")}
     faces["rake_contact_length_mm"] = ("mm", on_face("rake", "length_mm"))
@@ -182,6 +193,8 @@ def _histories(speed):
         "friction_work": ("J/m", lambda st, sel, t, past: float(st.cont[WFR, sel].sum())),
         "heat_to_tool": ("J/m", lambda st, sel, t, past: float(st.cont[QTOOL, sel].sum())),
         **faces,
+        "pieces": ("1", piece("count")),
+        "largest_detached_piece": ("1", piece("largest detached")),
     }
 
 

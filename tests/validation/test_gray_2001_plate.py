@@ -108,12 +108,13 @@ def test_period_error_falls_with_resolution(period):
 
 
 def test_tensile_instability_without_artificial_stress_is_detected(tmp_path):
-    # on the clamp held at rest: on images the classic plate breaks off at the face instead, which
-    # no health check sees (its particles part, none collapse; docs/validation.md)
+    # on the clamp held at rest (on images the classic plate breaks off at the face instead:
+    # test_health_checks.py): its particles part, the stress no longer carries the strain, and
+    # the separation check stops it before they pair
     _, res, _, _ = run(tmp_path, "plate", "plate.tip_speed_fraction=0.05", CLASSIC, HELD,
                        "numerics.artificial_stress.epsilon=0.0", "plate.end_time_s=0.2")
     assert res.status == "failed"
-    assert res.failure_reason.startswith("spacing_collapse")
+    assert res.failure_reason.startswith("separation"), res.failure_reason
     # the large deflection needs Gray's own weight (the shifted one, and the corrected gradient
     # with either, give out by t = 0.09 s)
     _, res, _, _ = run(tmp_path, "plate", "plate.tip_speed_fraction=0.05", CLASSIC, HELD,

@@ -16,10 +16,18 @@ PROVOKED = {
     # rings at 2000 m/s (half the sound speed): the impact crushes the contact zone
     "density": ("rings", ["rings.speed_m_per_s=2000", "rings.spacing_m=1e-3"]),
     # rings at 1000 m/s, pairing not fatal: the splash throws particles out of the domain box
-    # (without the energy books, whose 5 % margin stops this splash first, at step 332)
+    # (without the energy books, whose 5 % margin stops this splash at step 332, and without
+    # the separation check, which stops it first, at step 111)
     "left_domain": ("rings", ["rings.speed_m_per_s=1000", "rings.spacing_m=1e-3",
                               "rings.end_time_s=6e-4", "numerics.stop_on_pairing=false",
-                              "numerics.energy_books=false"]),
+                              "numerics.energy_books=false", "numerics.max_unborne_strain=100"]),
+    # the classic plate without artificial stress at V_f = 0.05, held by the image clamp: its
+    # particles part at the clamp face into strands that stay linked within 1.5 dx, none
+    # collapses (and without the energy books it ran to its end as "complete")
+    "separation": ("plate", ["numerics.gradient_correction=false",
+                             "numerics.artificial_stress.epsilon=0.0",
+                             "plate.tip_speed_fraction=0.05", "plate.end_time_s=0.05",
+                             "numerics.energy_books=false"]),
     # one Newton iteration for the Johnson–Cook return: it cannot converge at first yield
     "return_mapping": ("../ti6al4v-quick", ["numerics.return_max_iterations=1",
                                             "workpiece.length_mm=0.7", "cut.length_mm=0.05"]),
@@ -50,9 +58,11 @@ def test_provoked_failure_is_reported_by_its_own_check(tmp_path, check):
 
 def test_books_that_stop_closing_stop_the_run(tmp_path):
     # the same splash with the books on: the booked energy (kinetic, elastic, viscous, less the
-    # artificial stress's work) outgrows what the rings were given by more than 5 %
+    # artificial stress's work) outgrows what the rings were given by more than 5 % (the
+    # separation check, which stops the splash first, left out)
     _, res, h, _ = run(tmp_path, "rings", "rings.speed_m_per_s=1000", "rings.spacing_m=1e-3",
-                       "rings.end_time_s=6e-4", "numerics.stop_on_pairing=false")
+                       "rings.end_time_s=6e-4", "numerics.stop_on_pairing=false",
+                       "numerics.max_unborne_strain=100")
     assert res.status == "failed"
     assert res.failure_reason.startswith("energy_growth: booked energy")
     assert "more than 5 %" in res.failure_reason
