@@ -109,6 +109,7 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
                               ("paired_particles", paired_particles(st, sel, scene.dx,
                                                                     scene.limits)),
                               ("plastic_work", books.plastic_work(st, sel)),
+                              ("return_work", books.return_work(st, sel)),
                               ("heat_to_boundary", books.heat_to_boundary(st, sel)),
                               ("heat", heat - heat0[c])):
                 r.setdefault(name, []).append(val)
@@ -145,7 +146,8 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
                         limits=scene.limits, progress=progress, on_failure=on_failure,
                         checkpoint=checkpoint, stop=stop, bonds=bonds)
     units = {"time": "s", "kinetic_energy": "J/m", "internal_energy": "J/m",
-             "plastic_work": "J/m", "viscous_work": "J/m", "energy_balance": "J/m",
+             "plastic_work": "J/m", "return_work": "J/m", "viscous_work": "J/m",
+             "energy_balance": "J/m",
              "artificial_stress_work": "J/m", "heat": "J/m", "paired_particles": "1",
              "heat_to_boundary": "J/m"}
     units.update({k: u for k, (u, _) in scene.histories.items()})

@@ -1,6 +1,6 @@
 """The energy and heat books of one case at an output row, from the host state: what the energy
 check balances and the histories record [J per m of depth]."""
-from ..physics.layout import M, MAT, MAT_CP, QHELD, T, VX, VY, WAS, WFR, WPL, WVISC
+from ..physics.layout import M, MAT, MAT_CP, QHELD, T, VX, VY, WAS, WCON, WPL, WRET, WVISC
 
 
 def kinetic_energy(st, sel):
@@ -39,13 +39,20 @@ def artificial_stress_work(st, sel):
     return float(st.s[WAS, sel].sum())
 
 
-def friction_work(st, sel):
-    """Σ of the friction work done on particles sel by the tool's contact."""
-    return float(st.cont[WFR, sel].sum())
+def return_work(st, sel):
+    """Σ of the elastic energy the radial return removed at particles sel beyond their plastic
+    work (the discrete return's dissipation)."""
+    return float(st.s[WRET, sel].sum())
+
+
+def contact_work(st, sel):
+    """Σ of the work the tool's contact took from the tool's motion at particles sel: the
+    friction's dissipation and the energy its penalty and friction springs hold."""
+    return float(st.cont[WCON, sel].sum())
 
 
 def booked_energy(st, sel, mechanical):
-    """mechanical (kinetic + elastic) + plastic + friction + viscous energy less the artificial
-    stress's work: what the work put in from outside has become (docs/method.md §5)."""
-    return (mechanical + plastic_work(st, sel) + friction_work(st, sel) + viscous_work(st, sel)
-            - artificial_stress_work(st, sel))
+    """mechanical (kinetic + elastic) + plastic + the return's + contact + viscous energy less
+    the artificial stress's work: what the work put in from outside has become (method §5)."""
+    return (mechanical + plastic_work(st, sel) + return_work(st, sel) + contact_work(st, sel)
+            + viscous_work(st, sel) - artificial_stress_work(st, sel))

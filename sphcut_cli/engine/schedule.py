@@ -31,7 +31,7 @@ BODY_ARGS = {
     "rates_i": ("s", "aux", "cont", "iv", "nstart", "nlist", "mat", "num", "d"),
     "image_reaction_i": ("s", "d", "aux", "iv", "where"),
     "correct_i": ("s", "s0", "d", "iv", "mat", "num", "dt"),
-    "contact_i": ("s", "cont", "iv", "mat", "tool", "friction", "t_end", "dt"),
+    "contact_i": ("s", "s0", "cont", "iv", "mat", "tool", "friction", "t_end", "dt"),
     "index_by_id_i": ("iv", "where"),
     "count_neighbours_i": ("s", "iv", "start", "grid", "r2list", "count"),
     "fill_neighbours_i": ("s", "iv", "start", "grid", "r2list", "nstart", "nlist"),

@@ -10,7 +10,7 @@ from numba import njit
 
 from .layout import (
     CASE, DEPTH, FIXED_TEMPERATURE, FLAGS, FNX, FNY, FTX, FTY, IMPX, IMPY, M, MAT, MAT_CP,
-    MAT_MECHANICAL, MAT_TM, MAT_TR, QHELD, QTOOL, T, VX, VY, WFR, X, Y,
+    MAT_MECHANICAL, MAT_TM, MAT_TR, QHELD, QTOOL, T, VX, VY, WCON, WFR, X, Y,
 )
 from .records import LAW_COULOMB
 
@@ -22,18 +22,23 @@ def make_contact_i(ph):
     friction_force, friction_coefficient = ph.friction_force, ph.friction_coefficient
 
     @njit(inline="always", cache=True)
-    def contact_i(i, s, cont, iv, mat, tool, friction, t, dt):
+    def contact_i(i, s, s0, cont, iv, mat, tool, friction, t, dt):
         """method.md §3: contact and friction force on particle i at time t, and frictional heat.
 
-        s, cont, iv: particle arrays [field, particle]; tool: the tool record (records.TOOL, one
-        element); friction: each case's friction law (records.FRICTION); t, dt [s]. Forces
-        [N/m], heat and work [J/m].
+        s, cont, iv: particle arrays [field, particle]; s0: the state at the step's start; tool:
+        the tool record (records.TOOL, one element); friction: each case's friction law
+        (records.FRICTION); t, dt [s]. Forces [N/m], heat and work [J/m].
         """
         m_i = iv[MAT, i]
         if mat[m_i, MAT_MECHANICAL] < half:
             return
         tl = tool[0]
         speed = tl.speed
+        # the work the force of the step just taken took from the tool's motion, at the mean
+        # velocity over the step (what the kinetic energy's change sees)
+        fx, fy = cont[FNX, i] + cont[FTX, i], cont[FNY, i] + cont[FTY, i]
+        cont[WCON, i] -= (fx * (half * (s[VX, i] + s0[VX, i]) - speed)
+                          + fy * half * (s[VY, i] + s0[VY, i])) * dt
         px = s[X, i] - (tl.tip_x0 + speed * t)
         py = s[Y, i] - tl.tip_y0
         gap, nx, ny = tool_gap(px, py, tl)

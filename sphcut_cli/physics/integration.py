@@ -8,16 +8,17 @@ from .layout import (
     C, EPS, EPSDOT, FIXED_TEMPERATURE, FLAGS, M, MAT, MAT_A, MAT_B, MAT_C, MAT_CHI, MAT_CP,
     MAT_EPS0, MAT_G, MAT_K, MAT_MJC, MAT_NJC, MAT_PLASTIC, MAT_RHO0, MAT_TM, MAT_TR,
     N_INTEGRATED, TXX, TXY, TYY, VOL, P, RETURN_MAPPING_FAILED, RHO, RXX, RXY, RYY,
-    QHELD, STATUS, SXX, SXY, SYY, SZZ, T, WPL, WAS, WVISC, DWAS, DWVISC,
+    QHELD, STATUS, SXX, SXY, SYY, SZZ, T, WPL, WAS, WRET, WVISC, DWAS, DWVISC,
 )
 
 
 def make_update_i(ph, options):
     F = ph.F
-    zero, half, one = F(0.0), F(0.5), F(1.0)
+    zero, half, one, four = F(0.0), F(0.5), F(1.0), F(4.0)
     pressure, sound_speed = ph.pressure, ph.sound_speed
     artificial_stress, radial_return = ph.artificial_stress, ph.radial_return
     plastic_heating = ph.plastic_heating
+    deviator_norm = ph.deviator_norm
     AS, PLASTIC, MECH = options.artificial_stress, options.plasticity, options.mechanics
 
     @njit(inline="always", cache=True)
@@ -77,13 +78,18 @@ def make_update_i(ph, options):
             num[0].return_rtol, num[0].return_max_iterations)
         if failed:
             iv[STATUS, i] |= RETURN_MAPPING_FAILED
+        rho = s[RHO, i]
+        if de > zero:   # the elastic energy the return removed, less what the plastic work books
+            trial = deviator_norm(s[SXX, i], s[SXY, i], s[SYY, i], s[SZZ, i])
+            final = deviator_norm(sxx, sxy, syy, szz)
+            s[WRET, i] += ((trial * trial - final * final) / (four * mat[m, MAT_G]) - sy * de) \
+                * s[M, i] / rho
         s[SXX, i] = sxx
         s[SXY, i] = sxy
         s[SYY, i] = syy
         s[SZZ, i] = szz
         s[EPS, i] += de
         s[EPSDOT, i] = de / dt
-        rho = s[RHO, i]
         s[WPL, i] += sy * de * s[M, i] / rho
         dT = plastic_heating(mat[m, MAT_CHI], sy, de, rho, mat[m, MAT_CP])
         if held:

@@ -6,9 +6,11 @@ One place names every column so that the physics, both engines and the result wr
 # state: s[field, i] — integrated quantities and particle constants
 # WPL: plastic work done on the particle; QHELD: heat taken by a held (fixed-temperature)
 # particle, kept so that the heat books balance; WVISC: the artificial viscosity's dissipation
-# and WAS: the work the artificial stress did, the particle's half of each of its pairs' [J/m]
-X, Y, VX, VY, RHO, SXX, SXY, SYY, SZZ, T, EPS, EPSDOT, M, WPL, QHELD, WVISC, WAS = range(17)
-N_STATE = 17
+# and WAS: the work the artificial stress did, the particle's half of each of its pairs'; WRET:
+# the elastic energy the radial return removed beyond the plastic work σ_y Δε̄ (the discrete
+# return's own dissipation, (3/2) G Δε̄² a step where perfectly plastic: it vanishes with dt) [J/m]
+X, Y, VX, VY, RHO, SXX, SXY, SYY, SZZ, T, EPS, EPSDOT, M, WPL, QHELD, WVISC, WAS, WRET = range(18)
+N_STATE = 18
 N_INTEGRATED = 10  # X..T are advanced by the predictor-corrector; saved in s0 each step
 
 # rates: d[field, i], time derivatives of the integrated columns X..T (same order), and the
@@ -34,9 +36,11 @@ N_AUX = 23
 # contact, per workpiece particle: normal and friction force on it [N/m] (the friction force is
 # also the elastic–plastic history), and running sums kept per particle so that no step needs a
 # reduction: impulse Σ f dt [N s/m], friction work Σ |f_t||v_t| dt and the heat sent to the tool
-# [J/m]; the current penetration depth into the tool (≥ 0) [m], for the health check
-FNX, FNY, FTX, FTY, IMPX, IMPY, WFR, QTOOL, DEPTH = range(9)
-N_CONTACT = 9
+# [J/m]; the current penetration depth into the tool (≥ 0) [m], for the health check; the work
+# the contact takes from the tool's motion, −Σ f·(v − v_tool) dt [J/m]: the friction's
+# dissipation and what the penalty and friction springs hold, for the energy books
+FNX, FNY, FTX, FTY, IMPX, IMPY, WFR, QTOOL, DEPTH, WCON = range(10)
+N_CONTACT = 10
 
 # integer columns: iv[field, i]; MIRROR: id of the particle a mirror ghost reflects (−1: none),
 # or, for an IMAGE_PARTNER, the id of its image ghost

@@ -11,8 +11,8 @@ import numpy as np
 from ..physics.build import PhysicsOptions
 from ..physics.contact_laws import lowest_point_offset, tool_record
 from ..physics.layout import (
-    FIXED_TEMPERATURE, FIXED_VELOCITY, IMPX, IMPY, MAT_RHO0, QTOOL, WFR, FNX, FNY, FTX, FTY, T,
-    X, Y,
+    FIXED_TEMPERATURE, FIXED_VELOCITY, IMPX, IMPY, MAT_RHO0, QTOOL, WCON, WFR, FNX, FNY, FTX,
+    FTY, T, X, Y,
 )
 from ..physics.records import LAW_COULOMB, LAW_TEMPERATURE, friction_laws
 from ..engine.health import HealthLimits
@@ -191,6 +191,7 @@ def _histories(speed, dx):
         "Ft": ("N/mm", interval_force("impulse_y", -1.0)),
         "tool_work": ("J/m", lambda st, sel, t, past: speed * past["impulse_x"][-1]),
         "friction_work": ("J/m", lambda st, sel, t, past: float(st.cont[WFR, sel].sum())),
+        "contact_work": ("J/m", lambda st, sel, t, past: float(st.cont[WCON, sel].sum())),
         "heat_to_tool": ("J/m", lambda st, sel, t, past: float(st.cont[QTOOL, sel].sum())),
         **faces,
         "pieces": ("1", piece("count")),

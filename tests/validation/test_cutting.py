@@ -75,19 +75,22 @@ def adiabatic(tmp_path_factory):
                "cut.length_mm=0.3", "tool.thermal=false", "friction.heat_to_tool_fraction=0.5")
 
 
-def test_tool_work_is_what_the_books_hold_within_1_5_percent(adiabatic):
-    # plastic, friction, kinetic and elastic energy, the artificial viscosity's dissipation
-    # (11 % of the work) less the artificial stress's work (8 %); the rest, up to +1.2 %, is
-    # not accounted for (the friction heat |f_t||v_t| is booked while the contact sticks too,
-    # where part of it is the tangential spring's stored energy)
+def test_tool_work_is_what_the_books_hold_within_half_a_percent(adiabatic):
+    # plastic, kinetic and elastic energy, the work the contact took (friction's dissipation and
+    # what its springs hold), the return's own dissipation beyond σ_y Δε̄, the artificial
+    # viscosity's dissipation (11 % of the work) less the artificial stress's work (8 %)
     _, res, h, _ = adiabatic
     assert res.status == "complete", res.failure_reason
-    stored = (h["plastic_work"] + h["friction_work"] + h["kinetic_energy"] + h["internal_energy"]
-              + h["viscous_work"] - h["artificial_stress_work"])
+    stored = (h["plastic_work"] + h["return_work"] + h["contact_work"] + h["kinetic_energy"]
+              + h["internal_energy"] + h["viscous_work"] - h["artificial_stress_work"])
     late = h["time"] > 0.3 * h["time"][-1]
     assert h["tool_work"][-1] > 0
-    np.testing.assert_allclose(stored[late], h["tool_work"][late], rtol=0.015)
+    np.testing.assert_allclose(stored[late], h["tool_work"][late], rtol=0.005)
+    np.testing.assert_allclose(h["energy_balance"], stored - h["tool_work"], atol=1e-9)
     assert h["viscous_work"][-1] > 0.05 * h["tool_work"][-1]
+    # the friction heat |f_t||v_t| counts the friction springs' stored energy as heat: it
+    # exceeds the work the contact took
+    assert h["friction_work"][-1] > h["contact_work"][-1] > 0
 
 
 def test_adiabatic_heat_is_exactly_chi_plastic_plus_eta_friction_work(adiabatic):
