@@ -192,17 +192,20 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
     if experiment and not case.experiments:
         _fail(f"--experiment: {case_file} has no [[experiments]]", 2)
 
-    def announce(todo, done):
-        _say(f"sweep {case.name}: {len(todo) + len(done)} point(s) in this shard, "
-             f"{len(done)} already done, {len(todo)} to run → {out}")
+    def announce(name, directory):
+        return lambda todo, done: _say(
+            f"sweep {name}: {len(todo) + len(done)} point(s) in this shard, {len(done)} already "
+            f"done, {len(todo)} to run → {directory}")
     with _exit_codes(case_file), _progress(as_json) as progress:
         options = dict(shard=shard, batch=batch, retry_failed=retry_failed, progress=progress,
                        on_batch=_print_results, checkpoint_every_s=checkpoint_every or None,
                        say=_say)
         if case.experiments:
-            results, done, elsewhere = sweep_experiments(case, out, experiment, **options)
+            results, done, elsewhere = sweep_experiments(case, out, experiment, announce,
+                                                         **options)
         else:
-            results, done, elsewhere = run_sweep(case, out, on_plan=announce, **options)
+            results, done, elsewhere = run_sweep(case, out, on_plan=announce(case.name, out),
+                                                 **options)
     failed = [r for r in results if r.status != "complete"]
     _say(f"sweep {case.name}: {len(results) - len(failed)} complete, {len(failed)} failed, "
          f"{len(done)} skipped (done before)")

@@ -46,9 +46,10 @@ def write_index(out_dir, case, swept):
     write_text_atomic(Path(out_dir) / INDEX, json.dumps(body, indent=1))
 
 
-def sweep_experiments(case, out_dir, names=None, **sweep_options):
-    """run_sweep for each chosen test at its own conditions into DIR/<test>/. Returns (results,
-    {"test/index": status} skipped, {"test/index": who} running elsewhere), as run_sweep."""
+def sweep_experiments(case, out_dir, names=None, announce=None, **sweep_options):
+    """run_sweep for each chosen test at its own conditions into DIR/<test>/ (announce(case name,
+    directory) gives each sweep's on_plan). Returns (results, {"test/index": status} skipped,
+    {"test/index": who} running elsewhere), as run_sweep."""
     tests = chosen(case, names)
     if not tests:
         raise SweepError("experiments: no test is marked fit = true (name them with "
@@ -58,7 +59,9 @@ def sweep_experiments(case, out_dir, names=None, **sweep_options):
     write_index(out_dir, case, [e.name for e in tests])
     results, done, elsewhere = [], {}, {}
     for e in tests:
-        r, d, w = run_sweep(case.for_experiment(e), out_dir / e.name, **sweep_options)
+        sub = case.for_experiment(e)
+        on_plan = None if announce is None else announce(sub.name, out_dir / e.name)
+        r, d, w = run_sweep(sub, out_dir / e.name, on_plan=on_plan, **sweep_options)
         results += r
         done.update({f"{e.name}/{k}": v for k, v in d.items()})
         elsewhere.update({f"{e.name}/{k}": v for k, v in w.items()})
