@@ -1,4 +1,6 @@
-"""`sphcut predict`: the measured tests of a case run at an identified law (parse → call → print)."""
+"""`sphcut predict`: the measured tests of a case run at an identified law.
+
+Parse → call → print, like the other commands (cli.py)."""
 import json
 from pathlib import Path
 from typing import List, Optional

@@ -36,7 +36,8 @@ def law_of(body, estimate="weighted"):
         what = "δF̂ spline, region δF̂ within the forces' scatter"
     else:
         raise SweepError(f"--estimate: one of weighted, spline, got {estimate!r}")
-    return float(mu0), float(q), region, f"μ0 = {mu0:.4g}, q = {q:.4g} ({what}) of {body['case_name']}"
+    line = f"μ0 = {mu0:.4g}, q = {q:.4g} ({what}) of {body['case_name']}"
+    return float(mu0), float(q), region, line
 
 
 def band_points(mu0, q, region):
