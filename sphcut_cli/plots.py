@@ -300,44 +300,49 @@ def fit_forces_plot(result_dir, body, out):
     return out
 
 
-def prediction_plot(body, out):
-    """Measured against predicted Fc and Ft for every test of a prediction.json body: error bars
-    of the measurement's uncertainty (x) and the run's standard error (y), the band of the law's
-    region as a thin bar where run; filled: tests the law was fitted to, open: predicted."""
+def prediction_plot(bodies, out):
+    """Measured against predicted Fc and Ft for every test of one or more prediction.json bodies:
+    error bars of the measurement's uncertainty (x) and the run's standard error (y), the band of
+    the law's region as a thin bar where run; colour: the cutting speed, marker: the law, filled:
+    the tests that law was fitted to."""
     plt = _pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.6), dpi=120)
-    speeds = sorted({t["speed_m_per_min"] for t in body["tests"]})
+    bodies = bodies if isinstance(bodies, list) else [bodies]
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.8), dpi=120)
+    speeds = sorted({t["speed_m_per_min"] for b in bodies for t in b["tests"]})
+    markers = "osD^v"
     for ax, k in zip(axes, ("Fc", "Ft")):
-        done = [t for t in body["tests"] if k in t]
-        values = [v for t in done for v in (t[k], t[f"{k}_N_per_mm"], *t.get(f"{k}_band", ()))]
+        values = [v for b in bodies for t in b["tests"] if k in t
+                  for v in (t[k], t[f"{k}_N_per_mm"], *t.get(f"{k}_band", ()))]
         if not values:
             continue
         lo, hi = 0.9 * min(values), 1.1 * max(values)
         ax.plot([lo, hi], [lo, hi], "k-", lw=0.8, label="predicted = measured")
         ax.fill_between([lo, hi], [0.9 * lo, 0.9 * hi], [1.1 * lo, 1.1 * hi], color="0.9",
                         label="± 10 %")
-        for t in done:
-            colour = f"C{speeds.index(t['speed_m_per_min'])}"
-            x, y = t[f"{k}_N_per_mm"], t[k]
-            if body["band"]:
-                ax.plot([x, x], t[f"{k}_band"], color=colour, lw=4, alpha=0.3)
-            ax.errorbar(x, y, xerr=t.get(f"{k}_uncertainty_N_per_mm", 0.0),
-                        yerr=t[f"{k}_sem"], fmt="o", color=colour,
-                        mfc=colour if t["fitted"] else "white", ms=6, capsize=2)
-            ax.annotate(t["name"], (x, y), fontsize=6, xytext=(4, -9),
-                        textcoords="offset points")
+        for n, body in enumerate(bodies):
+            for t in (t for t in body["tests"] if k in t):
+                colour = f"C{speeds.index(t['speed_m_per_min'])}"
+                x, y = t[f"{k}_N_per_mm"], t[k]
+                if body["band"]:
+                    ax.plot([x, x], t[f"{k}_band"], color=colour, lw=4, alpha=0.3)
+                ax.errorbar(x, y, xerr=t.get(f"{k}_uncertainty_N_per_mm", 0.0),
+                            yerr=t[f"{k}_sem"], fmt=markers[n % len(markers)], color=colour,
+                            mfc=colour if t["fitted"] else "white", ms=6, capsize=2)
+                if n == 0:
+                    ax.annotate(t["name"], (x, y), fontsize=6, xytext=(4, -9),
+                                textcoords="offset points")
+            law = body["law"]
+            ax.plot([], [], markers[n % len(markers)], color="0.3",
+                    label=f"μ0 = {law['mu0']:.3g}, q = {law['q']:.3g} from "
+                          f"{' + '.join(law['fitted_to'])} (filled: fitted)")
         for s in speeds:
-            ax.plot([], [], "o", color=f"C{speeds.index(s)}", label=f"{s:g} m/min")
-        ax.plot([], [], "o", color="0.3", mfc="white", label="not fitted (open)")
+            ax.plot([], [], "s", color=f"C{speeds.index(s)}", label=f"{s:g} m/min")
         ax.set_xlim(lo, hi)
         ax.set_ylim(lo, hi)
         ax.set_aspect("equal")
         ax.set_xlabel(f"measured {k} (N/mm)")
         ax.set_ylabel(f"predicted {k} (N/mm)")
         ax.legend(fontsize=6, loc="upper left")
-    law = body["law"]
-    fig.suptitle(f"μ0 = {law['mu0']:.3g}, q = {law['q']:.3g} ({law['estimate']}), fitted to "
-                 f"{', '.join(law['fitted_to'])}", fontsize=9)
     fig.tight_layout()
     fig.savefig(out)
     plt.close(fig)
