@@ -9,6 +9,7 @@ from ..physics.layout import (
     CASE, DEPTH, FIXED_VELOCITY, FLAGS, MAT, MAT_RHO0, MINDIST, N_INTEGRATED, PID,
     RETURN_MAPPING_FAILED, RHO, STATUS, X, Y,
 )
+from .separation import pieces, unborne_strain
 
 FIELD_NAMES = ["x", "y", "vx", "vy", "rho", "Sxx", "Sxy", "Syy", "Szz", "T"]
 
@@ -124,7 +125,6 @@ def check_case(st, sel, grid, dx, limits, energy, energy_budget, t, step, bonds=
 
 def _separation(st, sel, dx, limits, bonds, t, step):
     """The separation failure of one case (engine.separation), or None."""
-    from .separation import pieces, unborne_strain
     if bonds is not None and limits.max_unborne_strain is not None:
         idx, strain = unborne_strain(st, sel, bonds)
         torn = strain > limits.max_unborne_strain

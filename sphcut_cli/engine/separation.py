@@ -71,7 +71,9 @@ def unborne_strain(st, sel, bonds):
     """(ids, strain not carried by the stress) of the bonds' particles still in sel."""
     pid = st.iv[PID, sel]
     order = np.argsort(pid)
-    where = lambda ids: sel[order[np.searchsorted(pid[order], ids)]]   # noqa: E731
+
+    def where(ids):
+        return sel[order[np.searchsorted(pid[order], ids)]]
     me, other = where(bonds.ids), where(bonds.neighbour)
     xy = np.column_stack([st.s[X], st.s[Y]])
     dx = xy[other] - xy[me[bonds.a]]
