@@ -192,7 +192,7 @@ class Numerics(Section):
     # books (histories viscous_work, artificial_stress_work); false saves about 7 % of a step
     energy_books: bool = True
     # with the books kept, a run stops once the booked energy exceeds the initial energy and the
-    # work put in by this fraction (they close to 2 % or better in every run measured)
+    # work put in by this fraction (they close to 0.3 % or better in every run measured)
     books_margin: Annotated[float, Field(gt=0, le=1)] = 0.05
     # an elastic body (plate, ring) stops as come apart where the strain of a particle's
     # neighbourhood exceeds what its stress carries by this much (engine.separation)

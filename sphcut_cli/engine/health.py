@@ -24,7 +24,7 @@ class HealthLimits:
     # artificial-stress potential, which swings by ~10 % in the plate test, hence 0.25
     energy_growth: float = 0.25
     # with the energy books (numerics.energy_books) the energy checked is the booked energy,
-    # which closes to 1.2 % in the cut and 0.1 % in the plate and rings: a tighter margin
+    # which closes to 0.3 % in the cut and 0.1 % in the plate and rings: a tighter margin
     booked: bool = False
     books_margin: float = 0.05
     # False: pairs closer than min_spacing are counted (the `paired_particles` history), not fatal;
