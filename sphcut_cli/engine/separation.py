@@ -75,12 +75,20 @@ def unborne_strain(st, sel, bonds):
     def where(ids):
         return sel[order[np.searchsorted(pid[order], ids)]]
     me, other = where(bonds.ids), where(bonds.neighbour)
-    xy = np.column_stack([st.s[X], st.s[Y]])
-    dx = xy[other] - xy[me[bonds.a]]
-    A = np.zeros((len(bonds.ids), 2, 2))
-    np.add.at(A, bonds.a, dx[:, :, None] * bonds.dX[:, None, :])
-    stretches = np.linalg.svd(A @ bonds.B_inv, compute_uv=False)
-    log1, log2 = np.log(np.maximum(stretches, 1e-12)).T            # plane strain: ln λ3 = 0
+    dx = st.s[X, other] - st.s[X, me[bonds.a]]
+    dy = st.s[Y, other] - st.s[Y, me[bonds.a]]
+    n = len(bonds.ids)
+    A = np.empty((n, 2, 2))
+    for r, d in enumerate((dx, dy)):
+        for c in range(2):
+            A[:, r, c] = np.bincount(bonds.a, weights=d * bonds.dX[:, c], minlength=n)
+    F = A @ bonds.B_inv
+    # the singular values of each F = [[a, b], [c, d]], without cancellation:
+    # λ = (√((a + d)² + (c − b)²) ± √((a − d)² + (b + c)²))/2
+    a, b, c, d = F[:, 0, 0], F[:, 0, 1], F[:, 1, 0], F[:, 1, 1]
+    p, m = np.hypot(a + d, c - b), np.hypot(a - d, b + c)
+    log1 = np.log(np.maximum(0.5 * (p + m), 1e-12))                  # plane strain: ln λ3 = 0
+    log2 = np.log(np.maximum(0.5 * (p - m), 1e-12))
     mean = (log1 + log2) / 3.0
     kinematic = np.sqrt(2.0 / 3.0 * ((log1 - mean) ** 2 + (log2 - mean) ** 2 + mean ** 2))
     s = st.s
