@@ -388,4 +388,6 @@ if __name__ == "__main__":
     app()
 
 
-from . import cli_predict  # noqa: E402,F401  (registers `sphcut predict`)
+from .cli_predict import predict  # noqa: E402  (below: it uses this module's helpers)
+
+app.command()(predict)

@@ -7,11 +7,9 @@ from typing import List, Optional
 
 import typer
 
-from .cli import CHECKPOINT_HELP, SET_HELP, _exit_codes, _fail, _load, _progress, _say, \
-    app
+from .cli import CHECKPOINT_HELP, SET_HELP, _exit_codes, _fail, _load, _progress, _say
 
 
-@app.command()
 def predict(case_file: Path = typer.Argument(..., help="Cutting case with [[experiments]] or an "
                                                        "[experiment]."),
             law: Path = typer.Option(..., "--law", help="A fit.json written by `sphcut fit`."),
