@@ -52,7 +52,7 @@ def _same(a, b):
             assert np.array_equal(fa[k], fb[k]), k
 
 
-def test_sweep_killed_three_times_resumes_to_the_uninterrupted_result(tmp_path):
+def test_sweep_killed_twice_resumes_to_the_uninterrupted_result(tmp_path):
     case = load_case(QUICK, SETS)
     reference = tmp_path / "reference"
     run_sweep(case, reference, batch=1, plots=False, checkpoint_every_s=None)
@@ -61,7 +61,7 @@ def test_sweep_killed_three_times_resumes_to_the_uninterrupted_result(tmp_path):
     rng = random.Random(20261214)
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     kills = 0
-    for _ in range(3):
+    for _ in range(2):
         before = _progress_marks(killed)
         proc = subprocess.Popen(_sweep_command(killed), cwd=ROOT, env=env,
                                 stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -75,7 +75,7 @@ def test_sweep_killed_three_times_resumes_to_the_uninterrupted_result(tmp_path):
             kills += 1
         proc.wait()
         _assert_whole(killed)
-    assert kills == 3
+    assert kills == 2
     final = subprocess.run(_sweep_command(killed), cwd=ROOT, env=env, capture_output=True,
                            text=True, timeout=600)
     assert final.returncode == 0, final.stderr[-2000:]

@@ -80,7 +80,9 @@ def test_the_heat_step_is_stable_to_its_bound_and_not_beyond():
     assert spread[0.9] < 1.0 and spread[1.1] > 1e3
 
 
-CI_GRID = [(0.0, 0.002, 1000.0), (0.3, 0.2, 1000.0), (0.45, 0.002, 10.0)]
+# E two decades apart, ν from 0 to 0.45 (the period error does not depend on E or ρ at one ν:
+# dimensional analysis, tested above to 1e-6)
+CI_GRID = [(0.0, 0.002, 1000.0), (0.3, 0.2, 1000.0), (0.45, 0.002, 1000.0)]
 
 
 @pytest.mark.parametrize("nu, E_GPa, rho", CI_GRID)
