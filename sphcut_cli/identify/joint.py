@@ -8,7 +8,7 @@ import numpy as np
 
 from ..results.atomic import write_text_atomic
 from .fit import FitError, load_sweep
-from .surface import QUERY_POINTS, Measurement, fit_measurements
+from .surface import QUERY_POINTS, Measurement, fit_measurements, relative_errors
 
 INDEX = "experiments.json"
 
@@ -83,8 +83,7 @@ def fit_experiments(result_dir, names=None, query_points=QUERY_POINTS):
         raise FitError(f"{result_dir}: {err} ({len(excluded)} grid point(s) missing or failed "
                        f"over the tests; run the sweep again to resume)") from None
     body = dict(vars(opt))
-    errs = np.sqrt(np.mean([np.square(np.hypot((m.Fc - m.Fc_exp) / m.Fc_exp,
-                                                (m.Ft - m.Ft_exp) / m.Ft_exp))
+    errs = np.sqrt(np.mean([relative_errors(m.Fc, m.Ft, m.Fc_exp, m.Ft_exp)[2] ** 2
                             for m in measured], axis=0))
     n_q = len(grid[1])
     points = [dict(index=i * n_q + j, mu0=grid[0][i], q=grid[1][j], err_F=float(errs[i, j]))
