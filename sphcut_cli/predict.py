@@ -53,8 +53,7 @@ def read_forces(path, case):
     """The steady forces of a complete result file (as run_case gives them)."""
     from .identify.steady import steady_forces
     attrs, hist, _ = read_result(path)
-    named = case.experiment.steady_start_us if case.experiment else None
-    return steady_forces(hist, None if named is None else named * 1e-6, attrs.get("planned_end_s"))
+    return steady_forces(hist, case.steady_start_s(), attrs.get("planned_end_s"))
 
 
 def run_test(case, out_dir, points, progress=None, plots=False, checkpoint_every_s=300.0):

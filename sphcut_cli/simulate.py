@@ -179,9 +179,7 @@ def run_case(case, out_dir, progress=None, plots=True, points=None, names=None,
                           {"Fc": exp.Fc_N_per_mm, "Ft": exp.Ft_N_per_mm})
         forces = None
         if case.scene == "orthogonal_cut" and rows[c]["time"]:
-            named = case.experiment.steady_start_us if case.experiment else None
-            forces = steady_forces(rows[c], None if named is None else named * 1e-6,
-                                   planned_end_s)
+            forces = steady_forces(rows[c], case.steady_start_s(), planned_end_s)
         results.append(CaseResult(name, path, run_c.status, reason, int(counts[c]),
                                   n_steps, scene.dt, stats.wall_time_s, pps, params,
                                   forces, run_c.stopped_at_step is not None))
@@ -206,8 +204,7 @@ def steady_stop(case, rows, default, planned_end_s):
     cut = case.cut
     if not (default if cut.stop_when_steady is None else cut.stop_when_steady):
         return None
-    named = case.experiment.steady_start_us if case.experiment else None
-    start = None if named is None else named * 1e-6
+    start = case.steady_start_s()
     speed = cut.speed_m_per_min / 60.0
 
     def stop(c):

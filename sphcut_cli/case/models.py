@@ -330,6 +330,11 @@ class CutCase(CaseBase):
                 raise ValueError(f"experiments[{k}] ({e.name}): {_first_message(err)}") from None
         return self
 
+    def steady_start_s(self):
+        """The [experiment]'s named start of the steady window [s], or None (detected)."""
+        named = self.experiment.steady_start_us if self.experiment else None
+        return None if named is None else named * 1e-6
+
     def for_experiment(self, e):
         """This case at the conditions of measured test e, fitted to its forces alone: named
         <case>-<test>, one [experiment], no [[experiments]]."""
