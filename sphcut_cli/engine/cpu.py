@@ -10,16 +10,20 @@ from ..physics.build import PhysicsOptions, make_physics
 from ..physics.layout import (
     M, MAT, MAT_G, MAT_K, MAT_MECHANICAL, MAT_RHO0, RHO, SXX, SXY, SYY, SZZ,
 )
+from ..physics.layout import PID
 from . import neighbours
 from .neighbour_lists import NeighbourLists
+from .pair_sums import chunk_table, empty_sums, make_pair_sums
 from .schedule import (
-    REORDERED, Primitive, all_passes, build_loop, rebuild_schedule, step_schedule,
+    FINISH, GATHER, REORDERED, PairSum, Primitive, all_passes, build_loop, rebuild_schedule,
+    step_schedule,
 )
 
 # No fastmath: its contraction and reciprocals (1.2× on the rates) change the round-off, and
 # with it the realisation of the under-resolved chip, which the CUDA engine, compiled without
 # them, would then not share.
 OPTS = dict(parallel=True, cache=False, error_model="numpy", boundscheck=False)
+PAIR_SUM_ARGS = ("items", "where", "s", "aux", "iv", "nstart", "nlist", "mat", "num", "acc")
 
 
 @lru_cache(maxsize=None)
@@ -27,7 +31,11 @@ def make_cpu_kernels(options: PhysicsOptions):
     """{pass name: compiled prange loop} for one physics build, plus "derived"."""
     ph = make_physics(options)
     loops = {name: njit(**OPTS)(build_loop(p, "cpu", ph, {"prange": prange}))
-             for name, p in all_passes(options).items()}
+             for name, p in all_passes(options, "cpu").items() if p != GATHER}
+    # the gather, the CPU's reference only, runs serially: the parallel loop's array analysis
+    # takes the pair terms' tuples for shapes
+    loops[GATHER.name] = njit(**dict(OPTS, parallel=False))(
+        build_loop(GATHER, "cpu", ph, {"prange": range}))
 
     elastic_energy_density, pressure, von_mises = (ph.elastic_energy_density, ph.pressure,
                                                    ph.von_mises)
@@ -51,13 +59,17 @@ def make_cpu_kernels(options: PhysicsOptions):
 
 
 class CpuEngine:
-    """Advances a host State with numba-parallel loops (NUMBA_NUM_THREADS threads)."""
+    """Advances a host State with numba-parallel loops (NUMBA_NUM_THREADS threads). gather=True
+    sums the pairs as the CUDA engine does (each from both sides): the reference the CPU's own
+    pair sums (engine.pair_sums) are tested against."""
 
     name = "cpu"
 
-    def __init__(self, options: PhysicsOptions):
+    def __init__(self, options: PhysicsOptions, gather=False):
         self.options = options
+        self.gather = gather
         self.loops = make_cpu_kernels(options)
+        self.pair_sums = make_pair_sums(options)
         self.schedule = step_schedule(options)
         self.rebuild_steps = rebuild_schedule(options)
         self.pass_time = None   # {pass: seconds} when profiling (see profile())
@@ -68,7 +80,9 @@ class CpuEngine:
         self.arrays = dict(
             start=np.zeros(g.cells_per_case * g.n_cases + 1, dtype=np.int64),
             cursor=np.zeros(g.cells_per_case * g.n_cases, dtype=np.int64),
-            perm=np.zeros(n, dtype=np.int64), where=np.zeros(n, dtype=np.int64),
+            perm=np.zeros(n, dtype=np.int64),
+            where=np.zeros(int(state.iv[PID].max()) + 1, dtype=np.int64),
+            items=chunk_table(state.iv), acc=empty_sums(n),
             count=np.zeros(n, dtype=np.int64), nstart=np.zeros(n + 1, dtype=np.int64),
             nlist=np.zeros(self.lists.initial_capacity(n), dtype=np.int64),
             xref=np.zeros((2, n)), grid=g.int_params(), gf=g.float_params())
@@ -81,6 +95,13 @@ class CpuEngine:
                 for k in names]
 
     def _run(self, item, state, dt, t):
+        if isinstance(item, PairSum):   # its parts are timed on their own
+            if self.gather:
+                self._run(GATHER, state, dt, t)
+            else:
+                self._run(Primitive("pair_loop"), state, dt, t)
+                self._run(FINISH, state, dt, t)
+            return
         t0 = time.perf_counter() if self.pass_time is not None else None
         if isinstance(item, Primitive):
             getattr(self, item.name)(state, dt, t)
@@ -89,6 +110,10 @@ class CpuEngine:
         if t0 is not None and item.name != "rebuild":   # its parts are timed on their own
             self.pass_time[item.name] = (self.pass_time.get(item.name, 0.0)
                                          + time.perf_counter() - t0)
+
+    def pair_loop(self, state, dt, t):
+        """Each pair once, into the sums acc (engine.pair_sums); rates_finish_i takes them."""
+        self.pair_sums(*self._args(state, PAIR_SUM_ARGS, dt, t))
 
     def step(self, state, dt, t=0.0):
         """One midpoint predictor–corrector step from t to t + dt of every case in the batch,

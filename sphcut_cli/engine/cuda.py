@@ -11,8 +11,9 @@ from contextlib import contextmanager
 
 from ..errors import DeviceFailure, Unavailable
 from ..physics.build import PhysicsOptions
+from ..physics.layout import PID
 from .neighbour_lists import NeighbourLists
-from .schedule import REORDERED, Primitive, rebuild_schedule, step_schedule
+from .schedule import GATHER, REORDERED, PairSum, Primitive, rebuild_schedule, step_schedule
 
 BLOCK = 128
 COPIED = ("s", "s0", "d", "aux", "cont", "iv", "mat", "num", "tool", "friction")
@@ -78,7 +79,8 @@ class CudaEngine:
             cell_count=cuda.to_device(np.zeros(n_cells, dtype=np.int64)),
             start=cuda.device_array(n_cells + 1, dtype=np.int64),
             cell_cursor=cuda.device_array(n_cells, dtype=np.int64),
-            perm=cuda.device_array(n, dtype=np.int64), where=cuda.device_array(n, dtype=np.int64),
+            perm=cuda.device_array(n, dtype=np.int64),
+            where=cuda.device_array(int(state.iv[PID].max()) + 1, dtype=np.int64),
             count=cuda.to_device(np.zeros(n, dtype=np.int64)),
             cursor=cuda.device_array(n, dtype=np.int64),
             nstart=cuda.device_array(n + 1, dtype=np.int64),
@@ -96,6 +98,8 @@ class CudaEngine:
                 self._run(item, dt, t)
 
     def _run(self, item, dt, t):
+        if isinstance(item, PairSum):   # a thread per particle over its whole list
+            item = GATHER
         if isinstance(item, Primitive):
             getattr(self, item.name)(dt, t)
             return

@@ -106,7 +106,7 @@ def kernel_functions(options: PhysicsOptions, scan_threads: int):
 
     kernels = dict(cells=cells, scan=scan, place=place, order=order, reorder=reorder,
                    max_drift=max_drift)
-    for name, p in all_passes(options).items():
+    for name, p in all_passes(options, "cuda").items():
         kernels[name] = build_loop(p, "cuda", ph, {"cuda": cuda})
     return kernels
 
@@ -120,7 +120,7 @@ def signatures(options: PhysicsOptions):
     engine compiles lazily, on each kernel's first launch)."""
     sig = dict(cells=(F2, I2, F1, I1, I1), scan=(I1, I1, I1), place=(I2, I1, I1),
                order=(I1, I1), reorder=(F2, I1, F2), max_drift=(F2, F2, F1))
-    for name, p in all_passes(options).items():
+    for name, p in all_passes(options, "cuda").items():
         sig[name] = tuple(_TYPES[ARG_KINDS[a]] for a in p.args)
     return sig
 

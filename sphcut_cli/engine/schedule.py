@@ -13,7 +13,8 @@ One step, t → t + dt:
     moments                       (gradient correction)
     ghosts                        (thermal mirror ghosts)
     image_velocities              (a clamp held by images)
-    rates                         the one neighbour loop
+    rates                         the one neighbour loop (a PairSum: CUDA gathers with rates_i;
+                                  the CPU sums each pair once, then rates_finish)
     image_reactions               (a clamp held by images)
     correct                       yⁿ⁺¹, the return mapping, then the tool contact at t + dt
 
@@ -29,6 +30,7 @@ BODY_ARGS = {
     "ghost_i": ("s", "aux", "iv", "where"),
     "image_velocity_i": ("s", "iv", "where"),
     "rates_i": ("s", "aux", "cont", "iv", "nstart", "nlist", "mat", "num", "d"),
+    "rates_finish_i": ("acc", "s", "aux", "cont", "iv", "mat", "d"),
     "image_reaction_i": ("s", "d", "aux", "iv", "where"),
     "correct_i": ("s", "s0", "d", "iv", "mat", "num", "dt"),
     "contact_i": ("s", "s0", "cont", "iv", "mat", "tool", "friction", "t_end", "dt"),
@@ -40,8 +42,9 @@ BODY_ARGS = {
 
 # the type of every name (for CUDA signatures): 2D arrays are [field, particle], C order; num,
 # tool and friction are record arrays (physics.records); the scalars are the step dt and its end
-# t_end = t + dt (the contact acts at the step's end)
+# t_end = t + dt (the contact acts at the step's end); acc, the CPU's pair sums, is 3D
 ARG_KINDS = dict(s="f2", s0="f2", d="f2", aux="f2", cont="f2", mat="f2", xref="f2", iv="i2",
+                 acc="f3",
                  num="numerics", tool="tool", friction="friction", nstart="i1", nlist="i1",
                  where="i1", start="i1", grid="i1", count="i1", dt="f", t_end="f", r2list="f")
 
@@ -66,11 +69,22 @@ class Primitive(NamedTuple):
     name: str
 
 
+class PairSum(NamedTuple):
+    """The one neighbour loop. Its pair terms are the shared physics (physics.rates); how they
+    are summed is each engine's own: CUDA runs GATHER (a thread per particle over its whole list,
+    every pair evaluated from both sides, no thread writing another's rates); the CPU evaluates
+    each pair once and adds it to both particles (engine.pair_sums), then runs FINISH."""
+    name: str
+
+
+GATHER = Pass("rates", ("rates_i",))
+FINISH = Pass("rates_finish", ("rates_finish_i",))
+
+
 def rebuild_schedule(options):
-    """The neighbour-list rebuild: sort, where-index (ghosts), count, starts, fill."""
-    steps = [Primitive("sort_by_cell")]
-    if options.mirror_ghosts or options.image_ghosts:
-        steps.append(Pass("index_by_id", ("index_by_id_i",)))
+    """The neighbour-list rebuild: sort, where-index (ghosts and the CPU's pair sums find a
+    particle by id), count, starts, fill."""
+    steps = [Primitive("sort_by_cell"), Pass("index_by_id", ("index_by_id_i",))]
     steps += [Pass("count_neighbours", ("count_neighbours_i",)), Primitive("neighbour_starts"),
               Pass("fill_neighbours", ("fill_neighbours_i", "mark_reference_i"))]
     return tuple(steps)
@@ -85,7 +99,7 @@ def step_schedule(options):
         steps.append(Pass("ghosts", ("ghost_i",)))
     if options.image_ghosts:
         steps.append(Pass("image_velocities", ("image_velocity_i",)))
-    steps.append(Pass("rates", ("rates_i",)))
+    steps.append(PairSum("rates"))
     if options.image_ghosts:
         steps.append(Pass("image_reactions", ("image_reaction_i",)))
     steps.append(Pass("correct", ("correct_i", "contact_i") if options.contact else
@@ -93,9 +107,11 @@ def step_schedule(options):
     return tuple(steps)
 
 
-def all_passes(options):
-    """Every Pass an engine compiles for these options, by name."""
-    return {p.name: p for p in step_schedule(options) + rebuild_schedule(options)
+def all_passes(options, kind):
+    """Every Pass the engine of this kind ("cpu" or "cuda") compiles for these options, by
+    name (the CPU can run the gather too: the reference its pair sums are tested against)."""
+    pair = (GATHER, FINISH) if kind == "cpu" else (GATHER,)
+    return {p.name: p for p in step_schedule(options) + rebuild_schedule(options) + pair
             if isinstance(p, Pass)}
 
 

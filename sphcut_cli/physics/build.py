@@ -56,8 +56,8 @@ def make_scalar_physics(precision="float64", return_norm="correct"):
      ns.radial_return) = make_plasticity(F, ns.deviator_norm, return_norm)
     (ns.pair_conductivity, ns.pair_heat_flux, ns.mirror_temperature,
      ns.plastic_heating) = make_heat(F)
-    (ns.artificial_viscosity, ns.artificial_stress, ns.pair_weight, ns.shifted_pair_weight,
-     ns.xsph_weight) = make_stabilisers(F)
+    (ns.pair_reciprocals, ns.artificial_viscosity, ns.artificial_stress, ns.pair_weight,
+     ns.shifted_pair_weight, ns.xsph_weight) = make_stabilisers(F)
     ns.mls_gradient_rows = make_consistency(F)
     ns.tool_gap, ns.friction_coefficient, ns.penalty_force, ns.friction_force = make_contact(
         F, ns.homologous_temperature)
@@ -67,7 +67,8 @@ def make_scalar_physics(precision="float64", return_norm="correct"):
 @lru_cache(maxsize=None)
 def make_physics(options: PhysicsOptions):
     """Scalar physics plus the per-particle bodies (moments_i, ghost_i, image_velocity_i,
-    image_reaction_i, rates_i, predict_i, correct_i, contact_i, and the neighbour list's).
+    image_reaction_i, rates_i and rates_finish_i with the pair functions, predict_i, correct_i,
+    contact_i, and the neighbour list's).
 
     options.precision is the precision of the pair arithmetic in rates_i only; the integration,
     the return mapping and the contact (accumulated state) are float64 always.
@@ -81,7 +82,8 @@ def make_physics(options: PhysicsOptions):
 
     ns = SimpleNamespace(**vars(make_scalar_physics("float64", options.return_norm)))
     ns.options = options
-    ns.rates_i = make_rates_i(make_scalar_physics(options.precision), options)
+    (ns.rates_i, ns.rates_finish_i, ns.pair_constants, ns.pair_view,
+     ns.pair_increments) = make_rates_i(make_scalar_physics(options.precision), options)
     ns.moments_i = make_moments_i(make_scalar_physics(options.precision))
     ns.ghost_i = make_ghost_i(ns)
     ns.image_velocity_i, ns.image_reaction_i = make_image_i(ns)

@@ -3,7 +3,7 @@ from numba import njit
 
 
 def make_heat(F):
-    zero, two, c001 = F(0.0), F(2.0), F(0.01)
+    zero, two = F(0.0), F(2.0)
 
     @njit(inline="always", cache=True)
     def pair_conductivity(k_i, k_j):
@@ -11,18 +11,21 @@ def make_heat(F):
 
         k_i, k_j [W/(m K)]. Symmetric, so the pair flux is antisymmetric across two materials.
         """
+        if k_i == k_j:   # one material: the mean is k itself, without a division
+            return k_i
         s = k_i + k_j
         if s <= zero:
             return zero
         return two * k_i * k_j / s
 
     @njit(inline="always", cache=True)
-    def pair_heat_flux(k_ij, T_i, T_j, r2, rdotgrad, V_j, h):
+    def pair_heat_flux(k_ij, T_i, T_j, rdotgrad, V_j, inv_den):
         """Eq. (15): Brookshaw term of ρ_i c_i dT_i/dt, 2 k_ij (T_i − T_j)(r_ij·∇W)/(r² + 0.01h²) V_j [W/m³].
 
-        k_ij [W/(m K)], T [K], r2 [m²], rdotgrad = r_ij·∇_iW_ij [1/m²], V_j [m²], h [m].
+        k_ij [W/(m K)], T [K], rdotgrad = r_ij·∇_iW_ij [1/m²], V_j [m²],
+        inv_den = 1/(r² + 0.01h²) [1/m²].
         """
-        return two * k_ij * (T_i - T_j) * rdotgrad / (r2 + c001 * h * h) * V_j
+        return two * k_ij * (T_i - T_j) * rdotgrad * inv_den * V_j
 
     @njit(inline="always", cache=True)
     def mirror_temperature(T_own, T_mirror, odd):

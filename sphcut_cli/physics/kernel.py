@@ -41,20 +41,21 @@ def make_kernel(F):
         return zero
 
     @njit(inline="always", cache=True)
-    def kernel_pair(r, h):
+    def kernel_pair(r, inv_r, inv_h):
         """Eq. (9): W(r, h) [1/m²] and (1/r) dW/dr [1/m⁴] of the cubic B-spline together, for
-        the pair loop: one q, and no division by r inside the core (q < 1).
+        the pair loop, from r and the reciprocals 1/r, 1/h the loop already holds (a division is
+        the pair loop's dearest operation; none is left here).
 
-        r > 0, h [m]; both zero outside the support 2h.
+        r > 0 [m], inv_r [1/m] (read only beyond q = 1), inv_h [1/m]; both zero outside 2h.
         """
-        q = r / h
-        s = sigma / (h * h)
+        q = r * inv_h
+        s = sigma * inv_h * inv_h
         if q < one:
             return (s * (one - c15 * q * q + c075 * q * q * q),
-                    s / (h * h) * (-c3 + c225 * q))
+                    s * inv_h * inv_h * (-c3 + c225 * q))
         if q < two:
             t = two - q
-            return s * c025 * t * t * t, -c075 * s / h * t * t / r
+            return s * c025 * t * t * t, -c075 * s * inv_h * t * t * inv_r
         return zero, zero
 
     return kernel_value, kernel_derivative, kernel_pair

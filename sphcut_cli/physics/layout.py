@@ -33,6 +33,13 @@ N_AUX = 23
 # the predictor: the volume m/ρ [m²/m] and the stress over density squared (S − p I)/ρ²
 # [Pa m⁶/kg²]
 
+# the sums of the CPU's pair loop, per chunk of a case's particles: acc[chunk, sum, particle]
+# (engine.pair_sums): the velocity gradient, the acceleration, the XSPH velocity, ρc dT/dt, the
+# viscous and artificial-stress power sums, and the smallest r² (physics.rates.pair_increments)
+(SUM_LXX, SUM_LXY, SUM_LYX, SUM_LYY, SUM_AX, SUM_AY, SUM_XSX, SUM_XSY, SUM_HEAT, SUM_VISC,
+ SUM_WAS, SUM_MIN_R2) = range(12)
+N_SUMS = 12
+
 # contact, per workpiece particle: normal and friction force on it [N/m] (the friction force is
 # also the elastic–plastic history), and running sums kept per particle so that no step needs a
 # reduction: impulse Σ f dt [N s/m], friction work Σ |f_t||v_t| dt and the heat sent to the tool

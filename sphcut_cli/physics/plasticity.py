@@ -37,6 +37,8 @@ def make_plasticity(F, deviator_norm, return_norm="correct"):
 
         rate, rate0 [1/s]. Smooth and equal to 1 at rest; differs from 1 + C ln(ε̇/ε̇0) by < C ε̇0/ε̇.
         """
+        if rate == zero:   # at rest (every yield check): 1 exactly, without the logarithm
+            return one
         return one + C * math.log(one + rate / rate0)
 
     @njit(inline="always", cache=True)
@@ -47,8 +49,11 @@ def make_plasticity(F, deviator_norm, return_norm="correct"):
         """
         A, B, C, m, n, rate0, T_ref, T_melt = jc
         theta = homologous_temperature(T, T_ref, T_melt)
-        hard = A + B * max(eps, zero) ** n
-        return hard * rate_factor(rate, rate0, C) * (one - theta ** m)
+        # 0ⁿ = 0 without a power: a body's unstrained, unheated particles are most of it, and
+        # each is checked for yield every step
+        hard = A + B * eps ** n if eps > zero else A
+        soft = one - theta ** m if theta > zero else one
+        return hard * rate_factor(rate, rate0, C) * soft
 
     @njit(inline="always", cache=True)
     def flow_stress_slope(jc, eps, rate, T, dt):

@@ -91,5 +91,5 @@ def drift2_i(i, s, xref):
 @njit(inline="always", cache=True)
 def index_by_id_i(i, iv, where):
     """method.md §1: where[id] = the current index of the particle with that id, for the
-    ghosts to find their mirror [-]."""
+    ghosts to find their mirror and the CPU's pair loop to walk a case in id order [-]."""
     where[iv[PID, i]] = i

@@ -1,4 +1,5 @@
-"""The CPU engine's rates equal the O(N²) NumPy oracle (tests/naive.py) on a disordered batch."""
+"""The CPU engine's rates, each pair summed once (its own way) and gathered from both sides (the
+CUDA engine's way), equal the O(N²) NumPy oracle (tests/naive.py) on a disordered batch."""
 import numpy as np
 import pytest
 
@@ -59,20 +60,21 @@ def to_naive(st):
                 fixed_v=(iv[2] & FIXED_VELOCITY) > 0)
 
 
-def cpu_rates(st, options):
+def cpu_rates(st, options, gather=False):
     """st with its rates (st.d) from one predictor (dt = 0), list build and rate evaluation."""
-    eng = CpuEngine(options)
+    eng = CpuEngine(options, gather=gather)
     eng.prepare(st)
     eng.rates_at(st)
     return st
 
 
+@pytest.mark.parametrize("gather", [False, True], ids=["pairs-once", "gather"])
 @pytest.mark.parametrize("seed,correct,shifted", [(1, False, False), (2, False, False),
                                                   (1, True, False), (3, False, True),
                                                   (3, True, True)])
-def test_cpu_rates_match_the_naive_oracle(seed, correct, shifted):
+def test_cpu_rates_match_the_naive_oracle(seed, correct, shifted, gather):
     st = cpu_rates(batch(seed), PhysicsOptions(gradient_correction=correct,
-                                               shifted_artificial_stress=shifted))
+                                               shifted_artificial_stress=shifted), gather)
     ref = naive.rates(to_naive(st), dict(h=st.num[0]["h"], alpha=1.0, beta=1.0, eps=0.3, n=4.0,
                                          wdx=st.num[0]["kernel_at_dx"], xsph=0.5, shifted=shifted),
                       correct=correct)

@@ -38,11 +38,24 @@ def test_derivative_matches_finite_difference(q):
 def test_the_pair_form_is_the_value_and_the_derivative_over_r(q):
     # by hand at q = 0.5, h = 1: W = σ (1 − 0.375 + 0.09375), (1/r) dW/dr = σ (−3 + 1.125)
     h = 0.7
-    w, slope = ph.kernel_pair(q * h, h)
-    assert w == pytest.approx(ph.kernel_value(q * h, h), rel=1e-14, abs=1e-300)
-    assert slope == pytest.approx(ph.kernel_derivative(q * h, h) / (q * h), rel=1e-13, abs=1e-300)
+    w, slope = ph.kernel_pair(q * h, 1 / (q * h), 1 / h)
+    # r·(1/h) and r/h differ by an ulp of q, which (2 − q)³ amplifies by 3q/(2 − q): 7e-14 at
+    # q = 1.99
+    assert w == pytest.approx(ph.kernel_value(q * h, h), rel=1e-12, abs=1e-300)
+    assert slope == pytest.approx(ph.kernel_derivative(q * h, h) / (q * h), rel=1e-12, abs=1e-300)
     sigma = 10 / (7 * math.pi)
-    assert ph.kernel_pair(0.5, 1.0) == pytest.approx((sigma * 0.71875, sigma * -1.875), rel=1e-14)
+    assert ph.kernel_pair(0.5, 2.0, 1.0) == pytest.approx((sigma * 0.71875, sigma * -1.875),
+                                                          rel=1e-14)
+
+
+@pytest.mark.parametrize("r, h, rho_i, rho_j", [(0.3, 0.7, 4430.0, 15250.0),
+                                                (7.5e-6, 1.1e-5, 4430.0, 4430.0),
+                                                (0.0, 2e-3, 1000.0, 1010.0)])
+def test_one_division_gives_the_pair_reciprocals(r, h, rho_i, rho_j):
+    inv_r, inv_den, inv_rho_bar = ph.pair_reciprocals(r, r * r, h, rho_i, rho_j)
+    assert inv_r == pytest.approx(1 / r if r > 0 else 1 / h, rel=1e-15)
+    assert inv_den == pytest.approx(1 / (r * r + 0.01 * h * h), rel=1e-15)
+    assert inv_rho_bar == pytest.approx(2 / (rho_i + rho_j), rel=1e-15)
 
 
 @pytest.mark.parametrize("h_over_dx", [1.3, 1.5, 2.0])

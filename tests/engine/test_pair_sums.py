@@ -1,0 +1,59 @@
+"""The CPU's pair loop (engine.pair_sums): each pair once, added to both particles, in an order
+that neither the thread count nor the batch changes; the pair forces equal and opposite."""
+import numba
+import numpy as np
+import pytest
+
+from sphcut_cli.engine.cpu import CpuEngine
+from sphcut_cli.engine.pair_sums import chunk_table
+from sphcut_cli.physics.build import PhysicsOptions
+from sphcut_cli.physics.layout import CASE, DVX, DVY, FIXED_VELOCITY, FLAGS, M
+from tests.engine.test_cpu_vs_naive import batch
+
+
+def rates(st, options=PhysicsOptions()):
+    eng = CpuEngine(options)
+    eng.prepare(st)
+    eng.rates_at(st)
+    return st.d[:, st.by_id()]
+
+
+def test_two_chunks_per_case_split_its_ids_in_halves():
+    st = batch(1)   # two cases of 144 particles, ids 0–143 and 144–287
+    np.testing.assert_array_equal(chunk_table(st.iv), [[0, 0, 72], [1, 72, 144],
+                                                       [0, 144, 216], [1, 216, 288]])
+
+
+@pytest.mark.parametrize("correct", [False, True])
+def test_the_pair_forces_are_equal_and_opposite(correct):
+    """Σ m_i dv_i/dt = 0 over each case of free particles (no contact, nothing held)."""
+    st = batch(2)
+    st.iv[FLAGS] &= ~FIXED_VELOCITY
+    d = rates(st, PhysicsOptions(gradient_correction=correct))
+    m = st.s[M, st.by_id()]
+    case = st.iv[CASE, st.by_id()]
+    for c in (0, 1):
+        on = case == c
+        for col in (DVX, DVY):
+            f = m[on] * d[col, on]
+            assert abs(f.sum()) < 1e-12 * np.abs(f).sum()
+
+
+def test_a_case_has_the_same_rates_bit_for_bit_alone_and_in_a_batch():
+    both = rates(batch(3))
+    st = batch(3)
+    st.keep(st.iv[CASE] == 1)
+    alone = rates(st)
+    np.testing.assert_array_equal(alone, both[:, 144:])
+
+
+@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two threads")
+def test_the_rates_do_not_depend_on_the_thread_count():
+    runs = []
+    for threads in (1, 2):
+        numba.set_num_threads(threads)
+        try:
+            runs.append(rates(batch(4)))
+        finally:
+            numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    np.testing.assert_array_equal(runs[0], runs[1])
