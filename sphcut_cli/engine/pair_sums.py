@@ -35,7 +35,7 @@ def chunk_table(iv):
 
 
 def empty_sums(n_id):
-    """acc[chunk, sum, particle] as rates_finish_i leaves it: zeros, the smallest r² at 1e30."""
+    """acc[chunk, particle, sum] as rates_finish_i leaves it: zeros, the smallest r² at 1e30."""
     acc = np.zeros((CHUNKS, n_id, N_SUMS))
     acc[:, :, SUM_MIN_R2] = 1e30
     return acc
@@ -60,9 +60,13 @@ def make_pair_sums(options: PhysicsOptions):
             a = pair_view(i, s, aux, iv, mat)
             xi, yi = a[0], a[1]
             end = nstart[i + 1]
-            k0 = nstart[i]
-            while k0 < end and iv[PID, nlist[k0]] < pid:   # lists are in id order
-                k0 += 1
+            k0, k1 = nstart[i], end   # the first neighbour of higher id: lists are in id order
+            while k0 < k1:
+                km = (k0 + k1) // 2
+                if iv[PID, nlist[km]] < pid:
+                    k0 = km + 1
+                else:
+                    k1 = km
             lxx, lxy, lyx, lyy = acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3]
             ax, ay, xsx, xsy = acc[c, i, 4], acc[c, i, 5], acc[c, i, 6], acc[c, i, 7]
             heat, visc, work = acc[c, i, 8], acc[c, i, 9], acc[c, i, 10]

@@ -33,7 +33,7 @@ N_AUX = 23
 # the predictor: the volume m/ρ [m²/m] and the stress over density squared (S − p I)/ρ²
 # [Pa m⁶/kg²]
 
-# the sums of the CPU's pair loop, per chunk of a case's particles: acc[chunk, sum, particle]
+# the sums of the CPU's pair loop, per chunk of a case's particles: acc[chunk, particle, sum]
 # (engine.pair_sums): the velocity gradient, the acceleration, the XSPH velocity, ρc dT/dt, the
 # viscous and artificial-stress power sums, and the smallest r² (physics.rates.pair_increments)
 (SUM_LXX, SUM_LXY, SUM_LYX, SUM_LYY, SUM_AX, SUM_AY, SUM_XSX, SUM_XSY, SUM_HEAT, SUM_VISC,

@@ -39,7 +39,8 @@ def make_rates_i(ph, options):
 
     @njit(inline="always", cache=True)
     def pair_constants(num):
-        """The numerics a pair reads: (h, 1/h, (2h)², α, β, 1/W(Δp), n, ε_XSPH) [SI]."""
+        """method.md §1: the numerics a pair reads, (h, 1/h, (2h)², α, β, 1/W(Δp), n, ε_XSPH)
+        [SI]."""
         nm = num[0]
         h = F(nm.h)
         return (h, one / h, four * h * h, F(nm.viscosity_alpha), F(nm.viscosity_beta),
@@ -47,9 +48,9 @@ def make_rates_i(ph, options):
 
     @njit(inline="always", cache=True)
     def pair_view(i, s, aux, iv, mat):
-        """What a pair reads of particle i: x, y, vx, vy (float64), ρ, T, m, V = m/ρ, c, the
-        stress over ρ² (S − pI)/ρ², the artificial stress R, k, whether it carries stress, and the
-        rows of its corrected gradient (zero without the correction) [SI].
+        """method.md §1: what a pair reads of particle i: x, y, vx, vy (float64), ρ, T, m,
+        V = m/ρ, c, the stress over ρ² (S − pI)/ρ², the artificial stress R, k, whether it carries
+        stress, and the rows of its corrected gradient (zero without the correction) [SI].
 
         Positions, velocities and accumulated state are float64; with precision = "float32" the
         pair arithmetic runs in F on differences taken in float64, which keeps the round-off of
@@ -166,10 +167,10 @@ def make_rates_i(ph, options):
             aux[GAY, i] = ay
         vxi, vyi = s[VX, i], s[VY, i]
         if flags & FIXED_VELOCITY:
-            d[DX, i] = 0.0
-            d[DY, i] = 0.0
-            d[DVX, i] = 0.0
-            d[DVY, i] = 0.0
+            d[DX, i] = zero
+            d[DY, i] = zero
+            d[DVX, i] = zero
+            d[DVY, i] = zero
         else:
             mass_i = s[M, i]
             d[DX, i] = vxi + xsx
@@ -233,9 +234,9 @@ def make_rates_i(ph, options):
 
     @njit(inline="always", cache=True)
     def rates_finish_i(i, acc, s, aux, cont, iv, mat, d):
-        """rates_from_sums of particle i from the sums the CPU's pair loop left in acc[chunk,
-        sum, particle] (physics.layout, N_SUMS), added chunk by chunk in order; leaves acc
-        zeroed (the smallest r² at 1e30) for the next step."""
+        """Eqs. (13)–(16) of particle i (rates_from_sums) from the sums the CPU's pair loop left
+        in acc[chunk, particle, sum] (physics.layout, N_SUMS), added chunk by chunk in order;
+        leaves acc zeroed (the smallest r² at 1e30 [m²]) for the next step."""
         lxx = lxy = lyx = lyy = ax = ay = xsx = xsy = heat = visc = work_as = zero
         mind2 = big
         for c in range(acc.shape[0]):
@@ -252,8 +253,8 @@ def make_rates_i(ph, options):
             work_as += F(acc[c, i, 10])
             mind2 = min(mind2, F(acc[c, i, SUM_MIN_R2]))
             for f in range(N_SUMS - 1):
-                acc[c, i, f] = 0.0
-            acc[c, i, SUM_MIN_R2] = 1e30
+                acc[c, i, f] = zero
+            acc[c, i, SUM_MIN_R2] = big
         rates_from_sums(i, lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work_as, mind2,
                         s, aux, cont, iv, mat, d)
 

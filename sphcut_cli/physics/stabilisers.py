@@ -10,7 +10,7 @@ def make_stabilisers(F):
 
     @njit(inline="always", cache=True)
     def pair_reciprocals(r, r2, h, rho_i, rho_j):
-        """1/r, 1/(r² + 0.01h²) (the regularised denominator of Monaghan's μ_ij and of
+        """Monaghan 1992: 1/r, 1/(r² + 0.01h²) (the regularised denominator of Monaghan's μ_ij and of
         Brookshaw's Laplacian, Eq. 15) and 1/ρ̄ = 2/(ρ_i + ρ_j), from one division [1/m, 1/m²,
         m³/kg]: the divider is the pair loop's bottleneck.
 
