@@ -2,6 +2,8 @@
 (with the Johnson–Cook return and plastic heat). Midpoint predictor–corrector, one rate evaluation
 per step: y½ = yⁿ + ½dt ẏ(prev), ẏ = f(y½), yⁿ⁺¹ = yⁿ + dt ẏ.
 """
+import math
+
 from numba import njit
 
 from .layout import (
@@ -15,6 +17,7 @@ from .layout import (
 def make_update_i(ph, options):
     F = ph.F
     zero, half, one, four = F(0.0), F(0.5), F(1.0), F(4.0)
+    s32 = F(math.sqrt(1.5))   # Δλ = √(3/2) Δε̄: the last step's Δλ starts the return
     pressure, sound_speed = ph.pressure, ph.sound_speed
     artificial_stress, radial_return = ph.artificial_stress, ph.radial_return
     plastic_heating = ph.plastic_heating
@@ -75,7 +78,7 @@ def make_update_i(ph, options):
               mat[m, MAT_EPS0], mat[m, MAT_TR], mat[m, MAT_TM])
         sxx, sxy, syy, szz, de, sy, failed = radial_return(
             jc, mat[m, MAT_G], s[SXX, i], s[SXY, i], s[SYY, i], s[SZZ, i], s[EPS, i], s[T, i], dt,
-            num[0].return_rtol, num[0].return_max_iterations)
+            num[0].return_rtol, num[0].return_max_iterations, s32 * s[EPSDOT, i] * dt)
         if failed:
             iv[STATUS, i] |= RETURN_MAPPING_FAILED
         rho = s[RHO, i]

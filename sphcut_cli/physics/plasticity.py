@@ -96,14 +96,16 @@ def make_plasticity(F, deviator_norm, return_norm="correct"):
     returned_norm = reference_solver_norm if reference else deviator_norm
 
     @njit(inline="always", cache=True)
-    def radial_return(jc, G, sxx, sxy, syy, szz, eps, T, dt, rtol, maxit):
+    def radial_return(jc, G, sxx, sxy, syy, szz, eps, T, dt, rtol, maxit, dl_start):
         """Eq. (8) radial return: solve g(Δλ) = ‖S_tr‖ − 2GΔλ − √⅔ σ_y(ε̄ + √⅔Δλ, √⅔Δλ/dt, T) = 0.
 
         G [Pa], S trial deviator [Pa], eps [-], T [K], dt [s]. Safeguarded Newton (analytic slope,
         bisection when a step leaves the bracket) in [0, the perfectly plastic Δλ] (σ_y grows
-        with Δλ), converged when |g| ≤ rtol ‖S_tr‖ or the bracket is below rtol of Δλ, at most
-        maxit iterations; failing those, when the bracket's stress 2G(hi − lo) is below
-        rtol ‖S_tr‖. Returns (sxx, sxy, syy, szz, Δε̄, σ_y, failed).
+        with Δλ), from dl_start [-] where it lies inside the bracket (a flowing
+        particle's last Δλ: a few iterations), else from the bracket's top; converged when
+        |g| ≤ rtol ‖S_tr‖ or the bracket is below rtol of Δλ, at most maxit iterations; failing
+        those, when the bracket's stress 2G(hi − lo) is below rtol ‖S_tr‖. Returns (sxx, sxy,
+        syy, szz, Δε̄, σ_y, failed).
         The yield check is on the true von Mises stress; ‖·‖ is the build's return norm.
         """
         sy0 = flow_stress(jc, eps, zero, T)
@@ -115,7 +117,7 @@ def make_plasticity(F, deviator_norm, return_norm="correct"):
             return sxx, sxy, syy, szz, zero, sy0, False
         lo = zero
         hi = (norm - s23 * sy0) / (two * G)
-        dl = hi
+        dl = dl_start if zero < dl_start < hi else hi
         failed = True
         soft = one - homologous_temperature(T, jc[6], jc[7]) ** jc[3]   # T is held
         for _ in range(maxit):

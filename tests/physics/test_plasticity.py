@@ -38,7 +38,7 @@ def test_temperature_is_clamped(T, expected):
 
 def test_no_plastic_flow_below_yield():
     s = 100e6
-    out = ph.radial_return(JC, G, s, 0.0, -s, 0.0, 0.0, 300.0, 1e-9, 1e-12, 50)
+    out = ph.radial_return(JC, G, s, 0.0, -s, 0.0, 0.0, 300.0, 1e-9, 1e-12, 50, 0.0)
     assert out[4] == 0.0 and out[0] == s and not out[6]
 
 
@@ -55,7 +55,7 @@ def test_return_lands_on_the_yield_surface(name, T):
     sxx, sxy, syy, szz = STATES[name]
     eps0, dt = 0.2, 1e-9
     nxx, nxy, nyy, nzz, de, sy, failed = ph.radial_return(JC, G, sxx, sxy, syy, szz, eps0, T,
-                                                          dt, 1e-12, 50)
+                                                          dt, 1e-12, 50, 0.0)
     assert not failed
     mises = math.sqrt(1.5 * (nxx ** 2 + nyy ** 2 + nzz ** 2 + 2 * nxy ** 2))
     assert mises == pytest.approx(ph.flow_stress(JC, eps0 + de, de / dt, T), rel=1e-9)
@@ -70,12 +70,12 @@ def test_pure_shear_yields_at_sigma_y_over_root_3():
     """Shear yield stress τ_y = σ_y/√3 (the reference solver's norm gives √2 times that)."""
     tau = 1.0e9
     _, nxy, _, _, de, sy, _ = ph.radial_return(JC, G, 0.0, tau, 0.0, 0.0, 0.0, 300.0, 1.0,
-                                               1e-12, 50)
+                                               1e-12, 50, 0.0)
     assert nxy == pytest.approx(sy / math.sqrt(3), rel=1e-9)
 
 
 def test_return_failure_is_flagged_not_swallowed():
-    out = ph.radial_return(JC, G, 0.0, 5e9, 0.0, 0.0, 0.0, 300.0, 1e-9, 1e-15, 1)
+    out = ph.radial_return(JC, G, 0.0, 5e9, 0.0, 0.0, 0.0, 300.0, 1e-9, 1e-15, 1, 0.0)
     assert out[6]
 
 
@@ -87,7 +87,7 @@ def test_return_converges_at_first_yield_and_nanosecond_steps(eps, over):
     sy0 = ph.flow_stress(JC, eps, 0.0, 300.0)
     sxy = over * sy0 / math.sqrt(3.0)              # pure shear: von Mises = √3 |S_xy|
     sxx, sxy, syy, szz, de, sy, failed = ph.radial_return(JC, G, 0.0, sxy, 0.0, 0.0, eps, 300.0,
-                                                          1e-9, 1e-10, 50)
+                                                          1e-9, 1e-10, 50, 0.0)
     assert not failed
     assert ph.von_mises(sxx, sxy, syy, szz) == pytest.approx(sy, rel=1e-8)
 
@@ -105,7 +105,7 @@ def test_a_steep_first_yield_returns_onto_the_yield_surface(eps, over):
     sy0 = ph.flow_stress(JC_1045, eps, 0.0, 300.0)
     sxx, sxy, syy, szz, de, sy, failed = ph.radial_return(
         JC_1045, G_1045, 0.2 * sy0, over * sy0 / math.sqrt(3.0), -0.2 * sy0, 0.0, eps, 300.0,
-        2.9e-9, 1e-10, 50)
+        2.9e-9, 1e-10, 50, 0.0)
     trial = ph.von_mises(0.2 * sy0, over * sy0 / math.sqrt(3.0), -0.2 * sy0, 0.0)
     assert not failed
     # consistency: on the surface between the yield stress before the step and the trial's
@@ -129,7 +129,7 @@ def test_von_mises_over_yield_after_the_return_with_either_norm(name, norm):
     phn = make_scalar_physics("float64", norm)
     eps0, dt, T = 0.2, 1e-9, 600.0
     nxx, nxy, nyy, nzz, de, sy, failed = phn.radial_return(JC, G, *STATES[name], eps0, T, dt,
-                                                           1e-12, 50)
+                                                           1e-12, 50, 0.0)
     assert not failed and de > 0
     assert sy == pytest.approx(ph.flow_stress(JC, eps0 + de, de / dt, T), rel=1e-12)
     expected = REFERENCE_RATIO[name] if norm == "reference_solver" else 1.0
@@ -140,7 +140,7 @@ def test_reference_norm_leaves_a_shear_between_its_surface_and_von_mises_elastic
     # τ between σ_y/√3 (von Mises yields) and √⅔ σ_y (the reference norm's surface): the check
     # says plastic, the return finds nothing to return, as the reference solver's Δλ → 0
     tau = 0.7 * 862e6
-    out = ref.radial_return(JC, G, 0.0, tau, 0.0, 0.0, 0.0, 300.0, 1e-9, 1e-12, 50)
+    out = ref.radial_return(JC, G, 0.0, tau, 0.0, 0.0, 0.0, 300.0, 1e-9, 1e-12, 50, 0.0)
     assert out[:4] == (0.0, tau, 0.0, 0.0) and out[4] == 0.0 and not out[6]
 
 
@@ -150,8 +150,11 @@ def test_reference_norm_is_refused_by_name():
         make_plasticity(float, ph.deviator_norm, "reference")
 
 
+@pytest.mark.parametrize("start", [0.0, 0.3, 1.0, 3.0], ids=lambda f: f"start-{f}")
 @pytest.mark.parametrize("norm", ["correct", "reference_solver"])
-def test_return_matches_the_naive_bisection_on_random_states(norm):
+def test_return_matches_the_naive_bisection_on_random_states(norm, start):
+    """From the bracket's top (start 0) or from a multiple of the answer's Δλ (a warm start
+    near it, or beyond the bracket, where it falls back to the top)."""
     from tests import naive
     phn = make_scalar_physics("float64", norm)
     rng = np.random.default_rng(3)
@@ -160,8 +163,9 @@ def test_return_matches_the_naive_bisection_on_random_states(norm):
         sxx, sxy, syy = rng.normal(0.0, 1.2e9, 3)
         S = (sxx, sxy, syy, -sxx - syy)
         eps, T, dt = rng.uniform(0, 1), rng.uniform(300, 1500), 10 ** rng.uniform(-10, -8)
-        out = phn.radial_return(JC, G, *S, eps, T, dt, 1e-13, 100)
         S_ref, de_ref = naive.radial_return(JC, G, S, eps, T, dt, norm)
+        dl_start = start * math.sqrt(1.5) * de_ref
+        out = phn.radial_return(JC, G, *S, eps, T, dt, 1e-13, 100, dl_start)
         assert not out[6]
         assert np.allclose(out[:4], S_ref, rtol=1e-9, atol=1e-6 * np.abs(S).max())
         assert out[4] == pytest.approx(de_ref, rel=1e-8, abs=1e-15)
