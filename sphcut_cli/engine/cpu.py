@@ -82,7 +82,7 @@ class CpuEngine:
             cursor=np.zeros(g.cells_per_case * g.n_cases, dtype=np.int64),
             perm=np.zeros(n, dtype=np.int64),
             where=np.zeros(int(state.iv[PID].max()) + 1, dtype=np.int64),
-            items=chunk_table(state.iv), acc=empty_sums(n),
+            items=chunk_table(state.iv, state.mat), acc=empty_sums(n),
             count=np.zeros(n, dtype=np.int64), nstart=np.zeros(n + 1, dtype=np.int64),
             nlist=np.zeros(self.lists.initial_capacity(n), dtype=np.int64),
             xref=np.zeros((2, n)), grid=g.int_params(), gf=g.float_params())

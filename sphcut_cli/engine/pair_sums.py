@@ -14,23 +14,35 @@ import numpy as np
 from numba import njit, prange
 
 from ..physics.build import PhysicsOptions, make_physics
-from ..physics.layout import CASE, N_SUMS, PID, SUM_MIN_R2, X, Y
+from ..physics.layout import CASE, MAT, MAT_MECHANICAL, N_SUMS, PID, SUM_MIN_R2, X, Y
 
 # chunks per case: two threads' work for a single run; a fixed number (not the thread count),
 # so that the sums' order, and so the numbers, do not depend on the machine
 CHUNKS = 2
+# what a particle's pairs cost beside a mechanical particle's, for splitting a case into chunks
+# of equal work: a thermal-only particle (the tool's) sums heat conduction alone
+THERMAL_ONLY_WEIGHT = 0.25
 
 
-def chunk_table(iv):
-    """items[k] = (layer, first id, end id) of every chunk of every case in the batch (ids are
-    consecutive within a case)."""
+def chunk_table(iv, mat):
+    """items[k] = (layer, first id, end id) of every chunk of every case in the batch: each case's
+    ids (consecutive) cut where the chunks' pair work, weighed by material, is equal. The cuts
+    depend on the case's particles alone, so not on the batch or on when a run was resumed."""
     items = []
     for c in np.unique(iv[CASE]):
-        ids = iv[PID, iv[CASE] == c]
+        on = iv[CASE] == c
+        ids = iv[PID, on]
         lo, n = int(ids.min()), int(ids.max()) + 1 - int(ids.min())
         assert n == ids.size, "a case's particle ids are consecutive"
+        weight = np.empty(n)
+        weight[ids - lo] = np.where(mat[iv[MAT, on], MAT_MECHANICAL] > 0.5, 1.0,
+                                    THERMAL_ONLY_WEIGHT)
+        work = np.cumsum(weight)
+        # chunk k ends after the shortest prefix holding k/CHUNKS of the work
+        cuts = [0] + [int(np.searchsorted(work, k * work[-1] / CHUNKS)) + 1
+                      for k in range(1, CHUNKS)] + [n]
         for k in range(CHUNKS):
-            items.append((k, lo + k * n // CHUNKS, lo + (k + 1) * n // CHUNKS))
+            items.append((k, lo + cuts[k], lo + cuts[k + 1]))
     return np.array(items, dtype=np.int64).reshape(-1, 3)
 
 

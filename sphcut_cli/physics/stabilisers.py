@@ -41,17 +41,20 @@ def make_stabilisers(F):
         sxx, sxy, syy total in-plane Cauchy stress [Pa]; rho [kg/m³]; eps [-]. Returns (Rxx, Rxy, Ryy).
         """
         mean, dev = half * (sxx + syy), half * (sxx - syy)
-        if mean + math.sqrt(dev * dev + sxy * sxy) <= zero:
+        rad = math.sqrt(dev * dev + sxy * sxy)
+        s1, s2 = mean + rad, mean - rad          # the principal stresses
+        if s1 <= zero:
             return zero, zero, zero   # no tensile principal stress (most of a body, most steps)
-        theta = half * math.atan2(two * sxy, sxx - syy)
-        c = math.cos(theta)
-        s = math.sin(theta)
-        s1 = c * c * sxx + two * c * s * sxy + s * s * syy
-        s2 = s * s * sxx - two * c * s * sxy + c * c * syy
+        # the principal direction θ = ½ atan2(2 Sxy, Sxx − Syy) by its double angle, without
+        # trigonometry: cos 2θ = dev/rad, sin 2θ = Sxy/rad (θ = 0 where the stress is isotropic)
+        inv_rad = one / rad if rad > zero else zero
+        cos2 = dev * inv_rad if rad > zero else one
+        sin2 = sxy * inv_rad
+        cc, ss, cs = half * (one + cos2), half * (one - cos2), half * sin2
         w = -eps / (rho * rho)
-        r1 = w * s1 if s1 > zero else zero
+        r1 = w * s1
         r2 = w * s2 if s2 > zero else zero
-        return c * c * r1 + s * s * r2, c * s * (r1 - r2), s * s * r1 + c * c * r2
+        return cc * r1 + ss * r2, cs * (r1 - r2), ss * r1 + cc * r2
 
     @njit(inline="always", cache=True)
     def pair_weight(w, inv_w_dx, n):

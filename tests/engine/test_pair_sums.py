@@ -7,7 +7,7 @@ import pytest
 from sphcut_cli.engine.cpu import CpuEngine
 from sphcut_cli.engine.pair_sums import chunk_table
 from sphcut_cli.physics.build import PhysicsOptions
-from sphcut_cli.physics.layout import CASE, DVX, DVY, FIXED_VELOCITY, FLAGS, M
+from sphcut_cli.physics.layout import CASE, DVX, DVY, FIXED_VELOCITY, FLAGS, M, MAT
 from tests.engine.test_cpu_vs_naive import batch
 
 
@@ -18,10 +18,15 @@ def rates(st, options=PhysicsOptions()):
     return st.d[:, st.by_id()]
 
 
-def test_two_chunks_per_case_split_its_ids_in_halves():
-    st = batch(1)   # two cases of 144 particles, ids 0–143 and 144–287
-    np.testing.assert_array_equal(chunk_table(st.iv), [[0, 0, 72], [1, 72, 144],
-                                                       [0, 144, 216], [1, 216, 288]])
+def test_a_case_is_cut_into_two_chunks_of_equal_pair_work():
+    """Mechanical particles weigh 1, thermal-only ones a quarter: 144 mechanical particles are
+    cut in halves; 80 mechanical then 64 thermal-only ones (work 96) after the first 48."""
+    st = batch(1)   # two cases of 144 particles, ids 0–143 and 144–287, in id order
+    st.iv[MAT] = 0  # mechanical throughout
+    np.testing.assert_array_equal(chunk_table(st.iv, st.mat), [[0, 0, 72], [1, 72, 144],
+                                                               [0, 144, 216], [1, 216, 288]])
+    st.iv[MAT, 80:144] = 2   # thermal-only
+    np.testing.assert_array_equal(chunk_table(st.iv, st.mat)[:2], [[0, 0, 48], [1, 48, 144]])
 
 
 @pytest.mark.parametrize("correct", [False, True])
