@@ -8,9 +8,8 @@ from numba import njit, prange
 
 from ..physics.build import PhysicsOptions, make_physics
 from ..physics.layout import (
-    M, MAT, MAT_G, MAT_K, MAT_MECHANICAL, MAT_RHO0, RHO, SXX, SXY, SYY, SZZ,
+    M, MAT, MAT_G, MAT_K, MAT_MECHANICAL, MAT_RHO0, PID, RHO, SXX, SXY, SYY, SZZ,
 )
-from ..physics.layout import PID
 from . import neighbours
 from .neighbour_lists import NeighbourLists
 from .pair_sums import chunk_table, empty_sums, make_pair_sums

@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..physics.build import PhysicsOptions, make_physics
-from ..physics.layout import CASE, MAT, MAT_MECHANICAL, N_SUMS, PID, SUM_MIN_R2, X, Y
+from ..physics.layout import CASE, MAT, MAT_MECHANICAL, N_SUMS, PID, SUM_MIN_R2
 
 # chunks per case: two threads' work for a single run; a fixed number (not the thread count),
 # so that the sums' order, and so the numbers, do not depend on the machine
@@ -58,9 +58,8 @@ def make_pair_sums(options: PhysicsOptions):
     """The compiled pair loop of one physics build: pair_sums(items, where, s, aux, iv, nstart,
     nlist, mat, num, acc) adds every listed pair closer than 2h into acc (engine particle index)."""
     ph = make_physics(options)
-    F = ph.F
-    pair_constants, pair_view, pair_increments = (ph.pair_constants, ph.pair_view,
-                                                  ph.pair_increments)
+    pair_constants, pair_view, pair_offset, pair_increments = (
+        ph.pair_constants, ph.pair_view, ph.pair_offset, ph.pair_increments)
 
     # the chunk's walk is its own function: the parallel loop's array analysis would take the
     # pair terms' tuples for shapes
@@ -85,9 +84,7 @@ def make_pair_sums(options: PhysicsOptions):
             mind2 = acc[c, i, SUM_MIN_R2]
             for k in range(k0, end):
                 j = nlist[k]
-                dx = F(xi - s[X, j])
-                dy = F(yi - s[Y, j])
-                r2 = dx * dx + dy * dy
+                dx, dy, r2 = pair_offset(xi, yi, s, j)
                 if r2 >= r2max:
                     continue
                 mind2 = min(mind2, r2)

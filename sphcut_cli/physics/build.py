@@ -82,7 +82,7 @@ def make_physics(options: PhysicsOptions):
 
     ns = SimpleNamespace(**vars(make_scalar_physics("float64", options.return_norm)))
     ns.options = options
-    (ns.rates_i, ns.rates_finish_i, ns.pair_constants, ns.pair_view,
+    (ns.rates_i, ns.rates_finish_i, ns.pair_constants, ns.pair_view, ns.pair_offset,
      ns.pair_increments) = make_rates_i(make_scalar_physics(options.precision), options)
     ns.moments_i = make_moments_i(make_scalar_physics(options.precision))
     ns.ghost_i = make_ghost_i(ns)

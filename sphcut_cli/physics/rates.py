@@ -22,7 +22,8 @@ from .layout import (
 
 
 def make_rates_i(ph, options):
-    """(rates_i, rates_finish_i, pair_constants, pair_view, pair_increments) for one build."""
+    """(rates_i, rates_finish_i, pair_constants, pair_view, pair_offset, pair_increments) for one
+    build."""
     F = ph.F
     zero, half, one, four = F(0.0), F(0.5), F(1.0), F(4.0)
     big = F(1e30)
@@ -67,6 +68,14 @@ def make_rates_i(ph, options):
                 F(aux[CXA, i]) if CORRECT else zero, F(aux[CXB, i]) if CORRECT else zero,
                 F(aux[CXC, i]) if CORRECT else zero, F(aux[CYA, i]) if CORRECT else zero,
                 F(aux[CYB, i]) if CORRECT else zero, F(aux[CYC, i]) if CORRECT else zero)
+
+    @njit(inline="always", cache=True)
+    def pair_offset(xi, yi, s, j):
+        """method.md §1: r_ij = x_i − x_j and r² of particle i (at xi, yi) and j, in F from the
+        float64 positions [m, m²]."""
+        dx = F(xi - s[X, j])
+        dy = F(yi - s[Y, j])
+        return dx, dy, dx * dx + dy * dy
 
     @njit(inline="always", cache=True)
     def pair_increments(a, b, dx, dy, r2, pc):
@@ -211,9 +220,7 @@ def make_rates_i(ph, options):
         mind2 = big
         for k in range(nstart[i], nstart[i + 1]):
             j = nlist[k]
-            dx = F(xi - s[X, j])
-            dy = F(yi - s[Y, j])
-            r2 = dx * dx + dy * dy
+            dx, dy, r2 = pair_offset(xi, yi, s, j)
             if r2 >= r2max:
                 continue
             mind2 = min(mind2, r2)
@@ -258,4 +265,4 @@ def make_rates_i(ph, options):
         rates_from_sums(i, lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work_as, mind2,
                         s, aux, cont, iv, mat, d)
 
-    return rates_i, rates_finish_i, pair_constants, pair_view, pair_increments
+    return rates_i, rates_finish_i, pair_constants, pair_view, pair_offset, pair_increments

@@ -68,10 +68,12 @@ def cpu_rates(st, options, gather=False):
     return st
 
 
-@pytest.mark.parametrize("gather", [False, True], ids=["pairs-once", "gather"])
-@pytest.mark.parametrize("seed,correct,shifted", [(1, False, False), (2, False, False),
-                                                  (1, True, False), (3, False, True),
-                                                  (3, True, True)])
+# the pair sums on every build; the gather (the CUDA engine's summation, which the simulator
+# tests also hold to the CPU) on the plain and on the corrected, shifted build
+@pytest.mark.parametrize("seed,correct,shifted,gather", [
+    (1, False, False, False), (2, False, False, False), (1, True, False, False),
+    (3, False, True, False), (3, True, True, False), (1, False, False, True),
+    (3, True, True, True)])
 def test_cpu_rates_match_the_naive_oracle(seed, correct, shifted, gather):
     st = cpu_rates(batch(seed), PhysicsOptions(gradient_correction=correct,
                                                shifted_artificial_stress=shifted), gather)
