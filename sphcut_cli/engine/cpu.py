@@ -23,6 +23,7 @@ from .schedule import (
 # them, would then not share.
 OPTS = dict(parallel=True, cache=False, error_model="numpy", boundscheck=False)
 PAIR_SUM_ARGS = ("items", "where", "s", "aux", "iv", "nstart", "nlist", "mat", "num", "acc")
+PAIR_LOOP = Primitive("pair_loop")   # the CPU's walk of the pairs, timed as a pass of its own
 
 
 @lru_cache(maxsize=None)
@@ -98,7 +99,7 @@ class CpuEngine:
             if self.gather:
                 self._run(GATHER, state, dt, t)
             else:
-                self._run(Primitive("pair_loop"), state, dt, t)
+                self._run(PAIR_LOOP, state, dt, t)
                 self._run(FINISH, state, dt, t)
             return
         t0 = time.perf_counter() if self.pass_time is not None else None

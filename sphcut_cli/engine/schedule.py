@@ -42,9 +42,9 @@ BODY_ARGS = {
 
 # the type of every name (for CUDA signatures): 2D arrays are [field, particle], C order; num,
 # tool and friction are record arrays (physics.records); the scalars are the step dt and its end
-# t_end = t + dt (the contact acts at the step's end); acc, the CPU's pair sums, is 3D
+# t_end = t + dt (the contact acts at the step's end); acc (the CPU's pair sums) is never a
+# CUDA argument
 ARG_KINDS = dict(s="f2", s0="f2", d="f2", aux="f2", cont="f2", mat="f2", xref="f2", iv="i2",
-                 acc="f3",
                  num="numerics", tool="tool", friction="friction", nstart="i1", nlist="i1",
                  where="i1", start="i1", grid="i1", count="i1", dt="f", t_end="f", r2list="f")
 
