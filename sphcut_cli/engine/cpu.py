@@ -138,7 +138,7 @@ class CpuEngine:
     def sort_by_cell(self, state, dt, t):
         a = self.arrays
         neighbours.assign_cells(state.s, state.iv, a["gf"], a["grid"])
-        neighbours.counting_sort(state.iv, a["start"], a["perm"], a["cursor"])
+        neighbours.counting_sort(state.iv, a["start"], a["perm"], a["cursor"], a["where"])
         for k, buf in self.spare.items():
             cur = getattr(state, k)
             neighbours.reorder(cur, a["perm"], buf)

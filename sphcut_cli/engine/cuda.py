@@ -127,7 +127,7 @@ class CudaEngine:
         k.cells[nb, b](D["s"], D["iv"], D["gf"], D["grid"], D["cell_count"])
         k.scan[1, self.scan_threads](D["cell_count"], D["start"], D["cell_cursor"])
         k.place[nb, b](D["iv"], D["cell_cursor"], D["perm"])
-        k.order[self.cell_blocks, b](D["start"], D["perm"])
+        k.order[self.cell_blocks, b](D["start"], D["perm"], D["iv"])
         for name in REORDERED:
             k.reorder[nb, b](D[name], D["perm"], S[name])
             D[name], S[name] = S[name], D[name]

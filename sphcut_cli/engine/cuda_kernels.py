@@ -8,7 +8,7 @@ machine without a GPU (tests/engine/test_cuda.py). Nothing here touches a device
 A step is three launches (predict, rates, correct with the contact) and one for the drift, more
 where the scene has a gradient correction or ghosts. A rebuild sorts by cell in four (cell ids
 with a histogram, a one-block scan, placement, a per-cell insertion sort, so that the order
-inside a cell is the CPU's stable counting sort, run to run), reorders, counts the neighbours,
+inside a cell is the CPU's, by particle id, run to run), reorders, counts the neighbours,
 scans the counts (the same one-block scan) and fills the lists.
 """
 from types import SimpleNamespace
@@ -16,7 +16,7 @@ from types import SimpleNamespace
 from numba import cuda, from_dtype, types
 
 from ..physics.build import PhysicsOptions, make_physics
-from ..physics.layout import CASE, CELL, X, Y
+from ..physics.layout import CASE, CELL, PID, X, Y
 from ..physics.records import FRICTION, NUMERICS, TOOL
 from ..physics.stencil import drift2_i
 from .neighbours import cell_index
@@ -76,16 +76,17 @@ def kernel_functions(options: PhysicsOptions, scan_threads: int):
         if i < iv.shape[1]:
             perm[cuda.atomic.add(cursor, iv[CELL, i], 1)] = i
 
-    def order(start, perm):
+    def order(start, perm, iv):
         """Atomic placement leaves a cell's particles in any order: sort each cell's slice by
-        particle index, which is exactly the CPU's stable counting sort."""
+        particle id, which is exactly the CPU's counting sort."""
         c = cuda.grid(1)
         if c < start.shape[0] - 1:
             a0 = start[c]
             for a in range(a0 + 1, start[c + 1]):
                 v = perm[a]
+                key = iv[PID, v]
                 b = a - 1
-                while b >= a0 and perm[b] > v:
+                while b >= a0 and iv[PID, perm[b]] > key:
                     perm[b + 1] = perm[b]
                     b -= 1
                 perm[b + 1] = v
@@ -119,7 +120,7 @@ def signatures(options: PhysicsOptions):
     """{kernel name: argument types} of every kernel of one build, for offline compilation (the
     engine compiles lazily, on each kernel's first launch)."""
     sig = dict(cells=(F2, I2, F1, I1, I1), scan=(I1, I1, I1), place=(I2, I1, I1),
-               order=(I1, I1), reorder=(F2, I1, F2), max_drift=(F2, F2, F1))
+               order=(I1, I1, I2), reorder=(F2, I1, F2), max_drift=(F2, F2, F1))
     for name, p in all_passes(options, "cuda").items():
         sig[name] = tuple(_TYPES[ARG_KINDS[a]] for a in p.args)
     return sig

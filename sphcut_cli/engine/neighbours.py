@@ -1,12 +1,12 @@
-"""The CPU engine's primitives of a neighbour-list rebuild: cell ids keyed by case, a stable
-counting sort, the reorder, the lists' starts; and the largest drift since the build.
+"""The CPU engine's primitives of a neighbour-list rebuild: cell ids keyed by case, a
+counting sort (each cell in particle-id order), the reorder, the lists' starts; and the largest drift since the build.
 
 After the sort, the particles of each cell are contiguous and the three cells of a stencil row are
 contiguous too, so the list build scans three index ranges per particle (physics.stencil).
 """
 from numba import njit, prange
 
-from ..physics.layout import CASE, CELL, X, Y
+from ..physics.layout import CASE, CELL, PID, X, Y
 from ..physics.stencil import drift2_i
 
 OPTS = dict(cache=True, error_model="numpy", boundscheck=False)
@@ -30,8 +30,12 @@ def assign_cells(s, iv, gf, gi):
 
 
 @njit(**OPTS)
-def counting_sort(iv, start, perm, cursor):
-    """Stable counting sort of particles by cell; start has n_cells + 1 entries."""
+def counting_sort(iv, start, perm, cursor, rank):
+    """Counting sort of particles by cell, each cell's particles in particle-id order; start has
+    n_cells + 1 entries, rank (scratch) more entries than the largest id.
+
+    In id order within a cell, a stencil row's particles come nearly in the order the lists
+    keep (by id), so the insertion that orders each list moves few entries."""
     start[:] = 0
     n = iv.shape[1]
     for i in range(n):
@@ -39,10 +43,15 @@ def counting_sort(iv, start, perm, cursor):
     for c in range(start.shape[0] - 1):
         start[c + 1] += start[c]
     cursor[:] = start[:-1]
+    rank[:] = -1
     for i in range(n):
-        c = iv[CELL, i]
-        perm[cursor[c]] = i
-        cursor[c] += 1
+        rank[iv[PID, i]] = i
+    for p in range(rank.shape[0]):
+        i = rank[p]
+        if i >= 0:
+            c = iv[CELL, i]
+            perm[cursor[c]] = i
+            cursor[c] += 1
 
 
 @njit(parallel=True, **OPTS)

@@ -66,19 +66,20 @@ def plate_check(n_steps):
 
 
 def sort_check(seed=7):
-    """The GPU cell sort (cells, scan, place, order) against the CPU's stable counting sort, with
+    """The GPU cell sort (cells, scan, place, order) against the CPU's counting sort, with
     the particles of each cell handed to the order kernel shuffled (as atomics may leave them)."""
     from sphcut_cli.engine import neighbours
     from sphcut_cli.engine.cuda_kernels import compile_kernels
     from sphcut_cli.engine.state import Grid
     from sphcut_cli.physics.build import PhysicsOptions
-    from sphcut_cli.physics.layout import CASE, CELL, N_INT, N_STATE, X, Y
+    from sphcut_cli.physics.layout import CASE, CELL, N_INT, N_STATE, PID, X, Y
     rng = np.random.default_rng(seed)
     n, grid = 300, Grid(0.0, 0.0, 0.1, 7, 5, 2)
     s = np.zeros((N_STATE, n))
     s[X], s[Y] = rng.uniform(-0.05, 0.75, n), rng.uniform(-0.05, 0.55, n)
     iv = np.zeros((N_INT, n), dtype=np.int64)
     iv[CASE] = rng.integers(0, 2, n)
+    iv[PID] = rng.permutation(n) + 5       # ids out of memory order, some ids unused
     n_cells = grid.cells_per_case * grid.n_cases
     k = compile_kernels(PhysicsOptions(), 32)
     count = np.zeros(n_cells, dtype=np.int64)
@@ -90,11 +91,12 @@ def sort_check(seed=7):
     k.place[(n + 127) // 128, 128](iv, cursor, perm)
     for c in range(n_cells):
         rng.shuffle(perm[start[c]:start[c + 1]])
-    k.order[(n_cells + 127) // 128, 128](start, perm)
+    k.order[(n_cells + 127) // 128, 128](start, perm, iv)
     ref_iv = iv.copy()
     neighbours.assign_cells(s, ref_iv, gf, gi)
     ref_start, ref_perm = np.zeros(n_cells + 1, np.int64), np.zeros(n, np.int64)
-    neighbours.counting_sort(ref_iv, ref_start, ref_perm, np.zeros(n_cells, np.int64))
+    neighbours.counting_sort(ref_iv, ref_start, ref_perm, np.zeros(n_cells, np.int64),
+                            np.zeros(int(iv[PID].max()) + 1, np.int64))
     print(json.dumps({"cells_equal": bool((iv[CELL] == ref_iv[CELL]).all()),
                       "start_equal": bool((start == ref_start).all()),
                       "perm_equal": bool((perm == ref_perm).all()),

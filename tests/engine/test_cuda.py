@@ -93,7 +93,7 @@ def test_simulated_cuda_engine_matches_the_cpu_engine_on_the_heat_step_with_mirr
         assert rep[k] <= 1e-13, (k, rep[k])
 
 
-def test_simulated_cell_sort_is_the_cpu_stable_counting_sort():
+def test_simulated_cell_sort_is_the_cpu_counting_sort_by_id_within_cells():
     rep = _simulate("sort")
     assert rep["occupied_cells"] > 50
     assert rep["cells_equal"] and rep["start_equal"] and rep["perm_equal"] and rep["count_zeroed"]

@@ -11,7 +11,7 @@ from sphcut_cli.case.load import load_case
 from sphcut_cli.engine.cpu import CpuEngine
 from sphcut_cli.engine.state import Grid, State
 from sphcut_cli.physics.build import PhysicsOptions
-from sphcut_cli.physics.layout import X, Y
+from sphcut_cli.physics.layout import CELL, PID, X, Y
 from sphcut_cli.physics.records import NUMERICS, record
 from sphcut_cli.scenes import build_scene
 from sphcut_cli.scenes.common import material_row
@@ -56,6 +56,23 @@ def pairs_within(st, radius):
     close = (d2 < radius ** 2) & (case[:, None] == case[None, :])
     np.fill_diagonal(close, False)
     return set(zip(*map(lambda a: a.tolist(), np.nonzero(close))))
+
+
+def test_the_build_orders_each_cell_and_each_list_by_particle_id():
+    st = cloud(3)
+    rng = np.random.default_rng(3)
+    st.keep(rng.permutation(st.n))          # memory order unlike id order
+    ids_before = np.sort(st.iv[PID])
+    eng = built(st)
+    cell, pid = st.iv[CELL], st.iv[PID]
+    assert (np.diff(cell) >= 0).all()                       # cells contiguous, in cell order
+    same = np.diff(cell) == 0
+    assert (np.diff(pid)[same] > 0).all()                   # ids ascending within a cell
+    assert (np.sort(pid) == ids_before).all()               # a permutation of the particles
+    a = eng.arrays
+    for i in range(st.n):
+        ids = pid[a["nlist"][a["nstart"][i]:a["nstart"][i + 1]]]
+        assert (np.diff(ids) > 0).all()
 
 
 @pytest.mark.parametrize("seed", [1, 2])
