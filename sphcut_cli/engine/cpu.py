@@ -12,7 +12,7 @@ from ..physics.layout import (
 )
 from . import neighbours
 from .neighbour_lists import NeighbourLists
-from .pair_sums import chunk_table, empty_sums, make_pair_sums
+from .pair_sums import chunk_table, empty_sums, make_pair_sums, view_width
 from .schedule import (
     FINISH, GATHER, REORDERED, PairSum, Primitive, all_passes, build_loop, rebuild_schedule,
     step_schedule,
@@ -22,7 +22,8 @@ from .schedule import (
 # with it the realisation of the under-resolved chip, which the CUDA engine, compiled without
 # them, would then not share.
 OPTS = dict(parallel=True, cache=False, error_model="numpy", boundscheck=False)
-PAIR_SUM_ARGS = ("items", "where", "s", "aux", "iv", "nstart", "nlist", "mat", "num", "acc")
+PAIR_SUM_ARGS = ("items", "where", "s", "aux", "iv", "nstart", "nlist", "mat", "num", "acc",
+                 "views")
 PAIR_LOOP = Primitive("pair_loop")   # the CPU's walk of the pairs, timed as a pass of its own
 
 
@@ -83,6 +84,7 @@ class CpuEngine:
             perm=np.zeros(n, dtype=np.int64),
             where=np.zeros(int(state.iv[PID].max()) + 1, dtype=np.int64),
             items=chunk_table(state.iv, state.mat), acc=empty_sums(n),
+            views=np.empty(n * view_width(self.options)),
             count=np.zeros(n, dtype=np.int64), nstart=np.zeros(n + 1, dtype=np.int64),
             nlist=np.zeros(self.lists.initial_capacity(n), dtype=np.int64),
             xref=np.zeros((2, n)), grid=g.int_params(), gf=g.float_params())

@@ -53,22 +53,157 @@ def empty_sums(n_id):
     return acc
 
 
+# a particle's pairs are evaluated BLOCK at a time from a scratch of their views (field-major, a
+# constant row stride): in that form the compiler evaluates four pairs at once (AVX2), where a
+# loop over the neighbour list itself, with a scatter into acc in it, stays one pair at a time
+BLOCK = 32
+VIEW_FIELDS = 27          # physics.rates.pair_view
+ROW_DX, ROW_DY, ROW_R2 = VIEW_FIELDS, VIEW_FIELDS + 1, VIEW_FIELDS + 2
+ROW_OUT = VIEW_FIELDS + 3  # then the 11 terms to the particle, the 11 to its neighbours
+SCRATCH_ROWS = ROW_OUT + 22
+
+
+def view_width(options):
+    """Entries of a particle's row in the views: the corrected gradient's rows only with it."""
+    return VIEW_FIELDS if options.gradient_correction else 17
+
+
 @lru_cache(maxsize=None)
 def make_pair_sums(options: PhysicsOptions):
     """The compiled pair loop of one physics build: pair_sums(items, where, s, aux, iv, nstart,
-    nlist, mat, num, acc) adds every listed pair closer than 2h into acc (engine particle index)."""
+    nlist, mat, num, acc, views) adds every listed pair closer than 2h into acc (engine particle
+    index); views (n × view_width, scratch) holds each particle's pair_view in a row."""
     ph = make_physics(options)
+    F = ph.F
     pair_constants, pair_view, pair_offset, pair_increments = (
         ph.pair_constants, ph.pair_view, ph.pair_offset, ph.pair_increments)
+    CORRECT = options.gradient_correction
+    VW = view_width(options)
+    zero, four = F(0.0), F(4.0)
+    B = BLOCK
+
+    @njit(inline="always", cache=False)
+    def store_view(v, buf, o, st):
+        """buf[o + f st] = v[f]: a pair_view into a scratch (st = 1: a particle's row of the
+        views; st = B: column o of the block)."""
+        buf[o + 0 * st] = v[0]
+        buf[o + 1 * st] = v[1]
+        buf[o + 2 * st] = v[2]
+        buf[o + 3 * st] = v[3]
+        buf[o + 4 * st] = v[4]
+        buf[o + 5 * st] = v[5]
+        buf[o + 6 * st] = v[6]
+        buf[o + 7 * st] = v[7]
+        buf[o + 8 * st] = v[8]
+        buf[o + 9 * st] = v[9]
+        buf[o + 10 * st] = v[10]
+        buf[o + 11 * st] = v[11]
+        buf[o + 12 * st] = v[12]
+        buf[o + 13 * st] = v[13]
+        buf[o + 14 * st] = v[14]
+        buf[o + 15 * st] = v[15]
+        buf[o + 16 * st] = 1.0 if v[16] else 0.0
+        if CORRECT:
+            buf[o + 17 * st] = v[17]
+            buf[o + 18 * st] = v[18]
+            buf[o + 19 * st] = v[19]
+            buf[o + 20 * st] = v[20]
+            buf[o + 21 * st] = v[21]
+            buf[o + 22 * st] = v[22]
+            buf[o + 23 * st] = v[23]
+            buf[o + 24 * st] = v[24]
+            buf[o + 25 * st] = v[25]
+            buf[o + 26 * st] = v[26]
+
+    @njit(inline="always", cache=False)
+    def load_view(buf, o, st):
+        """The pair_view stored by store_view at o, st (the same values and types)."""
+        return (buf[o], buf[o + st], buf[o + 2 * st], buf[o + 3 * st],
+                F(buf[o + 4 * st]), F(buf[o + 5 * st]), F(buf[o + 6 * st]), F(buf[o + 7 * st]),
+                F(buf[o + 8 * st]), F(buf[o + 9 * st]), F(buf[o + 10 * st]),
+                F(buf[o + 11 * st]), F(buf[o + 12 * st]), F(buf[o + 13 * st]),
+                F(buf[o + 14 * st]), F(buf[o + 15 * st]), buf[o + 16 * st] > 0.5,
+                F(buf[o + 17 * st]) if CORRECT else zero,
+                F(buf[o + 18 * st]) if CORRECT else zero,
+                F(buf[o + 19 * st]) if CORRECT else zero,
+                F(buf[o + 20 * st]) if CORRECT else zero,
+                F(buf[o + 21 * st]) if CORRECT else zero,
+                F(buf[o + 22 * st]) if CORRECT else zero,
+                F(buf[o + 23 * st]) if CORRECT else zero,
+                F(buf[o + 24 * st]) if CORRECT else zero,
+                F(buf[o + 25 * st]) if CORRECT else zero,
+                F(buf[o + 26 * st]) if CORRECT else zero)
+
+    @njit(inline="always", cache=False)
+    def block_increments(a, buf, nm, pc):
+        """Columns 0 … nm − 1 of the scratch: each pair's terms (pair_increments) into its rows."""
+        for m in range(nm):
+            to_i, to_j = pair_increments(a, load_view(buf, m, B), F(buf[ROW_DX * B + m]),
+                                         F(buf[ROW_DY * B + m]), F(buf[ROW_R2 * B + m]), pc)
+            o = ROW_OUT * B + m
+            buf[o] = to_i[0]
+            buf[o + B] = to_i[1]
+            buf[o + 2 * B] = to_i[2]
+            buf[o + 3 * B] = to_i[3]
+            buf[o + 4 * B] = to_i[4]
+            buf[o + 5 * B] = to_i[5]
+            buf[o + 6 * B] = to_i[6]
+            buf[o + 7 * B] = to_i[7]
+            buf[o + 8 * B] = to_i[8]
+            buf[o + 9 * B] = to_i[9]
+            buf[o + 10 * B] = to_i[10]
+            buf[o + 11 * B] = to_j[0]
+            buf[o + 12 * B] = to_j[1]
+            buf[o + 13 * B] = to_j[2]
+            buf[o + 14 * B] = to_j[3]
+            buf[o + 15 * B] = to_j[4]
+            buf[o + 16 * B] = to_j[5]
+            buf[o + 17 * B] = to_j[6]
+            buf[o + 18 * B] = to_j[7]
+            buf[o + 19 * B] = to_j[8]
+            buf[o + 20 * B] = to_j[9]
+            buf[o + 21 * B] = to_j[10]
+
+    @njit(inline="always", cache=False)
+    def flush(a, buf, jb, nm, pc, c, acc, sums):
+        """The block's pairs into particle a's sums (returned) and its neighbours' (in acc), in
+        list order, as one pair at a time adds them."""
+        # Gray's usual exponent as a constant: f⁴ by two multiplications, not a pow() call that
+        # would keep the block's loop from being vectorised
+        if pc[6] == four:
+            block_increments(a, buf, nm, (pc[0], pc[1], pc[2], pc[3], pc[4], pc[5], four, pc[7]))
+        else:
+            block_increments(a, buf, nm, pc)
+        lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work = sums
+        for m in range(nm):
+            o = ROW_OUT * B + m
+            lxx += buf[o]
+            lxy += buf[o + B]
+            lyx += buf[o + 2 * B]
+            lyy += buf[o + 3 * B]
+            ax += buf[o + 4 * B]
+            ay += buf[o + 5 * B]
+            xsx += buf[o + 6 * B]
+            xsy += buf[o + 7 * B]
+            heat += buf[o + 8 * B]
+            visc += buf[o + 9 * B]
+            work += buf[o + 10 * B]
+            j = jb[m]
+            for f in range(11):
+                acc[c, j, f] += buf[o + (11 + f) * B]
+            acc[c, j, SUM_MIN_R2] = min(acc[c, j, SUM_MIN_R2], buf[ROW_R2 * B + m])
+        return lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work
 
     # the chunk's walk is its own function: the parallel loop's array analysis would take the
     # pair terms' tuples for shapes
     @njit(cache=False, error_model="numpy", boundscheck=False)
-    def walk_chunk(c, first, end_id, where, s, aux, iv, nstart, nlist, mat, pc, acc):
+    def walk_chunk(c, first, end_id, where, s, iv, nstart, nlist, views, pc, acc):
         r2max = pc[2]
+        buf = np.empty(SCRATCH_ROWS * B)
+        jb = np.empty(B, dtype=np.int64)
         for pid in range(first, end_id):
             i = where[pid]
-            a = pair_view(i, s, aux, iv, mat)
+            a = load_view(views, i * VW, 1)
             xi, yi = a[0], a[1]
             end = nstart[i + 1]
             k0, k1 = nstart[i], end   # the first neighbour of higher id: lists are in id order
@@ -78,50 +213,40 @@ def make_pair_sums(options: PhysicsOptions):
                     k0 = km + 1
                 else:
                     k1 = km
-            lxx, lxy, lyx, lyy = acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3]
-            ax, ay, xsx, xsy = acc[c, i, 4], acc[c, i, 5], acc[c, i, 6], acc[c, i, 7]
-            heat, visc, work = acc[c, i, 8], acc[c, i, 9], acc[c, i, 10]
+            sums = (acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3], acc[c, i, 4],
+                    acc[c, i, 5], acc[c, i, 6], acc[c, i, 7], acc[c, i, 8], acc[c, i, 9],
+                    acc[c, i, 10])
             mind2 = acc[c, i, SUM_MIN_R2]
+            nm = 0
             for k in range(k0, end):
                 j = nlist[k]
                 dx, dy, r2 = pair_offset(xi, yi, s, j)
                 if r2 >= r2max:
                     continue
                 mind2 = min(mind2, r2)
-                to_i, to_j = pair_increments(a, pair_view(j, s, aux, iv, mat), dx, dy, r2, pc)
-                lxx += to_i[0]
-                lxy += to_i[1]
-                lyx += to_i[2]
-                lyy += to_i[3]
-                ax += to_i[4]
-                ay += to_i[5]
-                xsx += to_i[6]
-                xsy += to_i[7]
-                heat += to_i[8]
-                visc += to_i[9]
-                work += to_i[10]
-                acc[c, j, 0] += to_j[0]
-                acc[c, j, 1] += to_j[1]
-                acc[c, j, 2] += to_j[2]
-                acc[c, j, 3] += to_j[3]
-                acc[c, j, 4] += to_j[4]
-                acc[c, j, 5] += to_j[5]
-                acc[c, j, 6] += to_j[6]
-                acc[c, j, 7] += to_j[7]
-                acc[c, j, 8] += to_j[8]
-                acc[c, j, 9] += to_j[9]
-                acc[c, j, 10] += to_j[10]
-                acc[c, j, SUM_MIN_R2] = min(acc[c, j, SUM_MIN_R2], r2)
-            acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3] = lxx, lxy, lyx, lyy
-            acc[c, i, 4], acc[c, i, 5], acc[c, i, 6], acc[c, i, 7] = ax, ay, xsx, xsy
-            acc[c, i, 8], acc[c, i, 9], acc[c, i, 10] = heat, visc, work
+                for f in range(VW):
+                    buf[f * B + nm] = views[j * VW + f]
+                buf[ROW_DX * B + nm] = dx
+                buf[ROW_DY * B + nm] = dy
+                buf[ROW_R2 * B + nm] = r2
+                jb[nm] = j
+                nm += 1
+                if nm == B:
+                    sums = flush(a, buf, jb, nm, pc, c, acc, sums)
+                    nm = 0
+            if nm > 0:
+                sums = flush(a, buf, jb, nm, pc, c, acc, sums)
+            (acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3], acc[c, i, 4], acc[c, i, 5],
+             acc[c, i, 6], acc[c, i, 7], acc[c, i, 8], acc[c, i, 9], acc[c, i, 10]) = sums
             acc[c, i, SUM_MIN_R2] = mind2
 
     @njit(parallel=True, cache=False, error_model="numpy", boundscheck=False)
-    def pair_sums(items, where, s, aux, iv, nstart, nlist, mat, num, acc):
+    def pair_sums(items, where, s, aux, iv, nstart, nlist, mat, num, acc, views):
         pc = pair_constants(num)
+        for i in prange(s.shape[1]):   # what each particle shows its neighbours, in a row
+            store_view(pair_view(i, s, aux, iv, mat), views, i * VW, 1)
         for item in prange(items.shape[0]):
-            walk_chunk(items[item, 0], items[item, 1], items[item, 2], where, s, aux, iv, nstart,
-                       nlist, mat, pc, acc)
+            walk_chunk(items[item, 0], items[item, 1], items[item, 2], where, s, iv, nstart,
+                       nlist, views, pc, acc)
 
     return pair_sums

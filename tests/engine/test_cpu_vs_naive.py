@@ -4,11 +4,12 @@ import numpy as np
 import pytest
 
 from sphcut_cli.engine.cpu import CpuEngine
+from sphcut_cli.engine.pair_sums import BLOCK
 from sphcut_cli.engine.state import Grid, State
 from sphcut_cli.physics.build import PhysicsOptions
 from sphcut_cli.physics.layout import (
-    DRHO, DSXX, DSXY, DSYY, DSZZ, DT, DVX, DVY, DWAS, DWVISC, DX, DY, FIXED_TEMPERATURE, FIXED_VELOCITY,
-    PID, SXX, SXY, SYY, SZZ,
+    CASE, DRHO, DSXX, DSXY, DSYY, DSZZ, DT, DVX, DVY, DWAS, DWVISC, DX, DY, FIXED_TEMPERATURE,
+    FIXED_VELOCITY, PID, SXX, SXY, SYY, SZZ, X, Y,
 )
 from sphcut_cli.physics.records import NUMERICS, record
 from sphcut_cli.scenes.common import material_row
@@ -18,7 +19,7 @@ RATES = dict(dx=DX, dy=DY, dvx=DVX, dvy=DVY, drho=DRHO, dsxx=DSXX, dsxy=DSXY, ds
              dszz=DSZZ, dT=DT, dwvisc=DWVISC, dwas=DWAS)
 
 
-def batch(seed=1):
+def batch(seed=1, h_over_dx=1.5, exponent=4.0):
     """Two cases on the same jittered lattice (they overlap in space but must not interact),
     two mechanical materials and one thermal-only one, some fixed particles."""
     rng = np.random.default_rng(seed)
@@ -37,9 +38,9 @@ def batch(seed=1):
     flags = np.where(rng.uniform(size=n) < 0.1, FIXED_VELOCITY, 0) | \
         np.where(rng.uniform(size=n) < 0.1, FIXED_TEMPERATURE, 0)
     rho = mat[material, 0] * rng.uniform(0.98, 1.02, n)
-    num = record(NUMERICS, h=1.5 * dx, dx=dx, viscosity_alpha=1.0, viscosity_beta=1.0,
-                 stress_epsilon=0.3, stress_exponent=4.0,
-                 kernel_at_dx=naive.kernel(np.array(dx), 1.5 * dx)[0], xsph=0.5,
+    num = record(NUMERICS, h=h_over_dx * dx, dx=dx, viscosity_alpha=1.0, viscosity_beta=1.0,
+                 stress_epsilon=0.3, stress_exponent=exponent,
+                 kernel_at_dx=naive.kernel(np.array(dx), h_over_dx * dx)[0], xsph=0.5,
                  return_rtol=1e-10, return_max_iterations=50)
     grid = Grid.covering(-3 * dx, -3 * dx, 15 * dx, 15 * dx, 3 * dx, 2)
     st = State.from_particles(x, y, rng.normal(0, 1, n), rng.normal(0, 1, n), rho,
@@ -69,21 +70,30 @@ def cpu_rates(st, options, gather=False):
 
 
 # the pair sums on every build; the gather (the CUDA engine's summation, which the simulator
-# tests also hold to the CPU) on the plain and on the corrected, shifted build
-@pytest.mark.parametrize("seed,correct,shifted,gather", [
-    (1, False, False, False), (2, False, False, False), (1, True, False, False),
-    (3, False, True, False), (3, True, True, False), (1, False, False, True),
-    (3, True, True, True)])
-def test_cpu_rates_match_the_naive_oracle(seed, correct, shifted, gather):
-    st = cpu_rates(batch(seed), PhysicsOptions(gradient_correction=correct,
-                                               shifted_artificial_stress=shifted), gather)
-    ref = naive.rates(to_naive(st), dict(h=st.num[0]["h"], alpha=1.0, beta=1.0, eps=0.3, n=4.0,
+# tests also hold to the CPU) on the plain and on the corrected, shifted build; a wide kernel
+# (h = 3 dx: some 56 neighbours of higher id, more than the pair loop's block of 32) with an
+# exponent other than Gray's usual 4
+@pytest.mark.parametrize("seed,correct,shifted,gather,h_over_dx,n", [
+    (1, False, False, False, 1.5, 4.0), (2, False, False, False, 1.5, 4.0),
+    (1, True, False, False, 1.5, 4.0), (3, False, True, False, 1.5, 4.0),
+    (3, True, True, False, 1.5, 4.0), (1, False, False, True, 1.5, 4.0),
+    (3, True, True, True, 1.5, 4.0), (4, False, False, False, 3.0, 3.0)])
+def test_cpu_rates_match_the_naive_oracle(seed, correct, shifted, gather, h_over_dx, n):
+    st = cpu_rates(batch(seed, h_over_dx, n), PhysicsOptions(gradient_correction=correct,
+                                                             shifted_artificial_stress=shifted),
+                   gather)
+    ref = naive.rates(to_naive(st), dict(h=st.num[0]["h"], alpha=1.0, beta=1.0, eps=0.3, n=n,
                                          wdx=st.num[0]["kernel_at_dx"], xsph=0.5, shifted=shifted),
                       correct=correct)
     for name, col in RATES.items():
         scale = np.abs(ref[name]).max() + 1e-300
         np.testing.assert_allclose(st.d[col], ref[name], rtol=1e-9, atol=1e-11 * scale,
                                    err_msg=name)
+    if h_over_dx > 2:   # the block did fill: some particle has more pairs of higher id
+        x, y, case, pid = st.s[X], st.s[Y], st.iv[CASE], st.iv[PID]
+        close = ((x[:, None] - x) ** 2 + (y[:, None] - y) ** 2 < 4 * st.num[0]["h"] ** 2) \
+            & (case[:, None] == case) & (pid[None, :] > pid[:, None])
+        assert close.sum(axis=1).max() > BLOCK
 
 
 def test_sort_keeps_every_particle_once():
