@@ -15,6 +15,7 @@ from numba import njit, prange
 
 from ..physics.build import PhysicsOptions, make_physics
 from ..physics.layout import CASE, MAT, MAT_MECHANICAL, N_SUMS, PID, SUM_MIN_R2
+from ..physics.rates import THERMAL_VIEW
 
 # chunks per case: two threads' work for a single run; a fixed number (not the thread count),
 # so that the sums' order, and so the numbers, do not depend on the machine
@@ -136,7 +137,7 @@ def make_pair_sums(options: PhysicsOptions):
 
     @njit(inline="always", cache=False)
     def block_increments(a, buf, nm, pc):
-        """Columns 0 … nm − 1 of the scratch: each pair's terms (pair_increments) into its rows."""
+        """Columns 0 … nm − 1 of the scratch: each pair's terms (pair_increments), in rows."""
         for m in range(nm):
             to_i, to_j = pair_increments(a, load_view(buf, m, B), F(buf[ROW_DX * B + m]),
                                          F(buf[ROW_DY * B + m]), F(buf[ROW_R2 * B + m]), pc)
@@ -165,16 +166,34 @@ def make_pair_sums(options: PhysicsOptions):
             buf[o + 21 * B] = to_j[10]
 
     @njit(inline="always", cache=False)
+    def thermal_only(a):
+        """A thermal-only particle's pair_view, its `carries stress` a constant False."""
+        return (a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9], a[10], a[11], a[12],
+                a[13], a[14], a[15], False, a[17], a[18], a[19], a[20], a[21], a[22], a[23],
+                a[24], a[25], a[26])
+
+    @njit(inline="always", cache=False)
     def flush(a, buf, jb, nm, pc, c, acc, sums):
         """The block's pairs into particle a's sums (returned) and its neighbours' (in acc), in
         list order, as one pair at a time adds them."""
-        # Gray's usual exponent as a constant: f⁴ by two multiplications, not a pow() call that
-        # would keep the block's loop from being vectorised
+        # what holds for the whole block as constants, so that the compiler drops the code they
+        # rule out (a vectorised loop computes both sides of a branch): a thermal-only
+        # particle's pairs carry heat alone; Gray's usual exponent gives f⁴ by two
+        # multiplications, not a pow() call that would keep the loop from being vectorised
+        lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work = sums
+        if not a[16]:
+            block_increments(thermal_only(a), buf, nm, pc)
+            o = (ROW_OUT + 8) * B
+            for m in range(nm):   # the other terms are zero
+                heat += buf[o + m]
+                j = jb[m]
+                acc[c, j, 8] += buf[o + 11 * B + m]
+                acc[c, j, SUM_MIN_R2] = min(acc[c, j, SUM_MIN_R2], buf[ROW_R2 * B + m])
+            return lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work
         if pc[6] == four:
             block_increments(a, buf, nm, (pc[0], pc[1], pc[2], pc[3], pc[4], pc[5], four, pc[7]))
         else:
             block_increments(a, buf, nm, pc)
-        lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work = sums
         for m in range(nm):
             o = ROW_OUT * B + m
             lxx += buf[o]
@@ -204,7 +223,7 @@ def make_pair_sums(options: PhysicsOptions):
         for pid in range(first, end_id):
             i = where[pid]
             a = load_view(views, i * VW, 1)
-            xi, yi = a[0], a[1]
+            xi, yi, mechanical = a[0], a[1], a[16]
             end = nstart[i + 1]
             k0, k1 = nstart[i], end   # the first neighbour of higher id: lists are in id order
             while k0 < k1:
@@ -224,8 +243,12 @@ def make_pair_sums(options: PhysicsOptions):
                 if r2 >= r2max:
                     continue
                 mind2 = min(mind2, r2)
-                for f in range(VW):
-                    buf[f * B + nm] = views[j * VW + f]
+                if mechanical:
+                    for f in range(VW):
+                        buf[f * B + nm] = views[j * VW + f]
+                else:
+                    for f in THERMAL_VIEW:
+                        buf[f * B + nm] = views[j * VW + f]
                 buf[ROW_DX * B + nm] = dx
                 buf[ROW_DY * B + nm] = dy
                 buf[ROW_R2 * B + nm] = r2

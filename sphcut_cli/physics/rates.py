@@ -20,6 +20,10 @@ from .layout import (
     RXX, RXY, RYY, C, SUM_MIN_R2, SXX, SXY, SYY, SZZ, T, TCOND, TXX, TXY, TYY, VOL, VX, VY, X, Y,
 )
 
+# the entries of a pair_view that a pair with a thermal-only particle reads (ρ for the shared
+# reciprocal, T, V, k): such a pair conducts heat and nothing else
+THERMAL_VIEW = (4, 5, 7, 15)
+
 
 def make_rates_i(ph, options):
     """(rates_i, rates_finish_i, pair_constants, pair_view, pair_offset, pair_increments) for one

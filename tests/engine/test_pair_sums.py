@@ -6,8 +6,9 @@ import pytest
 
 from sphcut_cli.engine.cpu import CpuEngine
 from sphcut_cli.engine.pair_sums import chunk_table
-from sphcut_cli.physics.build import PhysicsOptions
+from sphcut_cli.physics.build import PhysicsOptions, make_physics
 from sphcut_cli.physics.layout import CASE, DVX, DVY, FIXED_VELOCITY, FLAGS, M, MAT
+from sphcut_cli.physics.rates import THERMAL_VIEW
 from tests.engine.test_cpu_vs_naive import batch
 
 
@@ -62,3 +63,27 @@ def test_the_rates_do_not_depend_on_the_thread_count():
         finally:
             numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     np.testing.assert_array_equal(runs[0], runs[1])
+
+
+@pytest.mark.parametrize("b_mechanical", [False, True])
+def test_a_pair_with_a_thermal_only_particle_reads_only_the_thermal_view(b_mechanical):
+    """physics.rates.THERMAL_VIEW, the entries the pair loop copies for a thermal-only
+    particle's neighbours: with every other entry of the neighbour's view NaN, the pair's heat
+    terms are the same, bit for bit, and all its other terms are zero (the loop adds only the
+    heat)."""
+    ph = make_physics(PhysicsOptions(contact=True))
+    h = 1.5e-5
+    pc = (h, 1 / h, 4 * h * h, 1.0, 1.0, 1 / 2.0e9, 4.0, 0.15)
+    a = (0.0, 0.0, 1.0, 2.0, 15250.0, 400.0, 3e-6, 2e-10, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+         88.0, False) + (0.0,) * 10
+    b = (1e-5, 2e-6, 3.0, -1.0, 4430.0, 900.0, 1e-6, 2.2e-10, 5000.0, 1e3, 2e3, 3e3, 4.0, 5.0,
+         6.0, 7.3, b_mechanical) + (0.0,) * 10
+    nan_b = tuple(v if f in THERMAL_VIEW else (v if f == 16 else np.nan)
+                  for f, v in enumerate(b))
+    dx, dy = -1e-5, -2e-6
+    exact = ph.pair_increments(a, b, dx, dy, dx * dx + dy * dy, pc)
+    blind = ph.pair_increments(a, nan_b, dx, dy, dx * dx + dy * dy, pc)
+    assert (exact[0][8], exact[1][8]) == (blind[0][8], blind[1][8])
+    heat_a, heat_b = exact[0][8], exact[1][8]   # equal and opposite flux: ρc dT/dt V balance
+    assert heat_a != 0.0 and heat_a * a[7] == pytest.approx(-heat_b * b[7], rel=1e-12)
+    assert all(v == 0.0 for side in exact for k, v in enumerate(side) if k != 8)
