@@ -12,7 +12,8 @@ from ..physics.layout import (
 )
 from . import neighbours
 from .neighbour_lists import NeighbourLists
-from .pair_sums import chunk_table, empty_sums, make_pair_sums, view_width
+from .pair_sums import (BLOCKS_FROM_PARTICLES, chunk_table, empty_sums, make_pair_sums,
+                        view_width)
 from .schedule import (
     FINISH, GATHER, REORDERED, PairSum, Primitive, all_passes, build_loop, rebuild_schedule,
     step_schedule,
@@ -62,21 +63,25 @@ def make_cpu_kernels(options: PhysicsOptions):
 class CpuEngine:
     """Advances a host State with numba-parallel loops (NUMBA_NUM_THREADS threads). gather=True
     sums the pairs as the CUDA engine does (each from both sides): the reference the CPU's own
-    pair sums (engine.pair_sums) are tested against."""
+    pair sums (engine.pair_sums) are tested against. blocks: the pair sums 32 pairs at a time
+    (True), one at a time (False), or by the batch's size (None: from BLOCKS_FROM_PARTICLES);
+    the same numbers either way."""
 
     name = "cpu"
 
-    def __init__(self, options: PhysicsOptions, gather=False):
+    def __init__(self, options: PhysicsOptions, gather=False, blocks=None):
         self.options = options
         self.gather = gather
+        self.blocks = blocks
         self.loops = make_cpu_kernels(options)
-        self.pair_sums = make_pair_sums(options)
         self.schedule = step_schedule(options)
         self.rebuild_steps = rebuild_schedule(options)
         self.pass_time = None   # {pass: seconds} when profiling (see profile())
 
     def prepare(self, state):
         self.lists = NeighbourLists.for_state(state)
+        blocks = state.n >= BLOCKS_FROM_PARTICLES if self.blocks is None else self.blocks
+        self.pair_sums = make_pair_sums(self.options, blocks)
         n, g = state.n, self.lists.grid
         self.arrays = dict(
             start=np.zeros(g.cells_per_case * g.n_cases + 1, dtype=np.int64),

@@ -62,6 +62,9 @@ VIEW_FIELDS = 27          # physics.rates.pair_view
 ROW_DX, ROW_DY, ROW_R2 = VIEW_FIELDS, VIEW_FIELDS + 1, VIEW_FIELDS + 2
 ROW_OUT = VIEW_FIELDS + 3  # then the 11 terms to the particle, the 11 to its neighbours
 SCRATCH_ROWS = ROW_OUT + 22
+# batches of at least this many particles take the blocks: their ~30 s more compilation is
+# then a small part of a run (a 29-row quick cut, 5 694 particles, runs ~200 s)
+BLOCKS_FROM_PARTICLES = 4000
 
 
 def view_width(options):
@@ -70,7 +73,7 @@ def view_width(options):
 
 
 @lru_cache(maxsize=None)
-def make_pair_sums(options: PhysicsOptions):
+def make_pair_sums(options: PhysicsOptions, blocks=True):
     """The compiled pair loop of one physics build: pair_sums(items, where, s, aux, iv, nstart,
     nlist, mat, num, acc, views) adds every listed pair closer than 2h into acc (engine particle
     index); views (n × view_width, scratch) holds each particle's pair_view in a row."""
@@ -264,7 +267,7 @@ def make_pair_sums(options: PhysicsOptions):
             acc[c, i, SUM_MIN_R2] = mind2
 
     @njit(parallel=True, cache=False, error_model="numpy", boundscheck=False)
-    def pair_sums(items, where, s, aux, iv, nstart, nlist, mat, num, acc, views):
+    def pair_sums_in_blocks(items, where, s, aux, iv, nstart, nlist, mat, num, acc, views):
         pc = pair_constants(num)
         for i in prange(s.shape[1]):   # what each particle shows its neighbours, in a row
             store_view(pair_view(i, s, aux, iv, mat), views, i * VW, 1)
@@ -272,4 +275,68 @@ def make_pair_sums(options: PhysicsOptions):
             walk_chunk(items[item, 0], items[item, 1], items[item, 2], where, s, iv, nstart,
                        nlist, views, pc, acc)
 
-    return pair_sums
+    @njit(cache=False, error_model="numpy", boundscheck=False)
+    def walk_pairs(c, first, end_id, where, s, aux, iv, nstart, nlist, mat, pc, acc):
+        """The chunk one pair at a time, straight from the list (compiles in a third of the
+        blocks' time)."""
+        r2max = pc[2]
+        for pid in range(first, end_id):
+            i = where[pid]
+            a = pair_view(i, s, aux, iv, mat)
+            xi, yi = a[0], a[1]
+            end = nstart[i + 1]
+            k0, k1 = nstart[i], end   # the first neighbour of higher id: lists are in id order
+            while k0 < k1:
+                km = (k0 + k1) // 2
+                if iv[PID, nlist[km]] < pid:
+                    k0 = km + 1
+                else:
+                    k1 = km
+            lxx, lxy, lyx, lyy = acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3]
+            ax, ay, xsx, xsy = acc[c, i, 4], acc[c, i, 5], acc[c, i, 6], acc[c, i, 7]
+            heat, visc, work = acc[c, i, 8], acc[c, i, 9], acc[c, i, 10]
+            mind2 = acc[c, i, SUM_MIN_R2]
+            for k in range(k0, end):
+                j = nlist[k]
+                dx, dy, r2 = pair_offset(xi, yi, s, j)
+                if r2 >= r2max:
+                    continue
+                mind2 = min(mind2, r2)
+                to_i, to_j = pair_increments(a, pair_view(j, s, aux, iv, mat), dx, dy, r2, pc)
+                lxx += to_i[0]
+                lxy += to_i[1]
+                lyx += to_i[2]
+                lyy += to_i[3]
+                ax += to_i[4]
+                ay += to_i[5]
+                xsx += to_i[6]
+                xsy += to_i[7]
+                heat += to_i[8]
+                visc += to_i[9]
+                work += to_i[10]
+                acc[c, j, 0] += to_j[0]
+                acc[c, j, 1] += to_j[1]
+                acc[c, j, 2] += to_j[2]
+                acc[c, j, 3] += to_j[3]
+                acc[c, j, 4] += to_j[4]
+                acc[c, j, 5] += to_j[5]
+                acc[c, j, 6] += to_j[6]
+                acc[c, j, 7] += to_j[7]
+                acc[c, j, 8] += to_j[8]
+                acc[c, j, 9] += to_j[9]
+                acc[c, j, 10] += to_j[10]
+                acc[c, j, SUM_MIN_R2] = min(acc[c, j, SUM_MIN_R2], r2)
+            acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3] = lxx, lxy, lyx, lyy
+            acc[c, i, 4], acc[c, i, 5], acc[c, i, 6], acc[c, i, 7] = ax, ay, xsx, xsy
+            acc[c, i, 8], acc[c, i, 9], acc[c, i, 10] = heat, visc, work
+            acc[c, i, SUM_MIN_R2] = mind2
+
+
+    @njit(parallel=True, cache=False, error_model="numpy", boundscheck=False)
+    def pair_sums_one_at_a_time(items, where, s, aux, iv, nstart, nlist, mat, num, acc, views):
+        pc = pair_constants(num)
+        for item in prange(items.shape[0]):
+            walk_pairs(items[item, 0], items[item, 1], items[item, 2], where, s, aux, iv, nstart,
+                       nlist, mat, pc, acc)
+
+    return pair_sums_in_blocks if blocks else pair_sums_one_at_a_time

@@ -61,9 +61,9 @@ def to_naive(st):
                 fixed_v=(iv[2] & FIXED_VELOCITY) > 0)
 
 
-def cpu_rates(st, options, gather=False):
+def cpu_rates(st, options, gather=False, blocks=None):
     """st with its rates (st.d) from one predictor (dt = 0), list build and rate evaluation."""
-    eng = CpuEngine(options, gather=gather)
+    eng = CpuEngine(options, gather=gather, blocks=blocks)
     eng.prepare(st)
     eng.rates_at(st)
     return st
@@ -72,16 +72,17 @@ def cpu_rates(st, options, gather=False):
 # the pair sums on every build; the gather (the CUDA engine's summation, which the simulator
 # tests also hold to the CPU) on the plain and on the corrected, shifted build; a wide kernel
 # (h = 3 dx: some 56 neighbours of higher id, more than the pair loop's block of 32) with an
-# exponent other than Gray's usual 4
+# exponent other than Gray's usual 4, summed in blocks
 @pytest.mark.parametrize("seed,correct,shifted,gather,h_over_dx,n", [
     (1, False, False, False, 1.5, 4.0), (2, False, False, False, 1.5, 4.0),
     (1, True, False, False, 1.5, 4.0), (3, False, True, False, 1.5, 4.0),
     (3, True, True, False, 1.5, 4.0), (1, False, False, True, 1.5, 4.0),
     (3, True, True, True, 1.5, 4.0), (4, False, False, False, 3.0, 3.0)])
 def test_cpu_rates_match_the_naive_oracle(seed, correct, shifted, gather, h_over_dx, n):
+    # the small batches sum one pair at a time; the wide one in blocks
     st = cpu_rates(batch(seed, h_over_dx, n), PhysicsOptions(gradient_correction=correct,
                                                              shifted_artificial_stress=shifted),
-                   gather)
+                   gather, blocks=h_over_dx > 2)
     ref = naive.rates(to_naive(st), dict(h=st.num[0]["h"], alpha=1.0, beta=1.0, eps=0.3, n=n,
                                          wdx=st.num[0]["kernel_at_dx"], xsph=0.5, shifted=shifted),
                       correct=correct)
@@ -94,6 +95,14 @@ def test_cpu_rates_match_the_naive_oracle(seed, correct, shifted, gather, h_over
         close = ((x[:, None] - x) ** 2 + (y[:, None] - y) ** 2 < 4 * st.num[0]["h"] ** 2) \
             & (case[:, None] == case) & (pid[None, :] > pid[:, None])
         assert close.sum(axis=1).max() > BLOCK
+
+
+@pytest.mark.parametrize("n", [3.0, 4.0])   # 4: Gray's usual exponent, a constant in the blocks
+def test_the_blocks_give_the_sums_of_one_pair_at_a_time_bit_for_bit(n):
+    options = PhysicsOptions()
+    ones = cpu_rates(batch(4, 3.0, n), options, blocks=False)
+    blocked = cpu_rates(batch(4, 3.0, n), options, blocks=True)
+    np.testing.assert_array_equal(blocked.d[:, blocked.by_id()], ones.d[:, ones.by_id()])
 
 
 def test_sort_keeps_every_particle_once():

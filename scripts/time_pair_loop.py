@@ -1,0 +1,61 @@
+"""The CPU's pair loop alone, on a cut advanced some steps: the fastest and the median of many
+calls in one process (this machine's throughput wanders between processes), and the same loop
+over the workpiece's and the tool's particles on their own.
+
+    NUMBA_NUM_THREADS=1 python scripts/time_pair_loop.py --rows 29 --advance-steps 20000
+"""
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from sphcut_cli.case.load import load_case
+from sphcut_cli.engine.cpu import PAIR_SUM_ARGS, CpuEngine
+from sphcut_cli.physics.layout import MAT, MAT_MECHANICAL, PID
+from sphcut_cli.scenes import build_scene
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--case", default=str(ROOT / "cases" / "ti6al4v-quick.toml"))
+    ap.add_argument("--rows", type=int, default=29)
+    ap.add_argument("--advance-steps", type=int, default=20000)
+    ap.add_argument("--calls", type=int, default=40)
+    args = ap.parse_args()
+    scene = build_scene(load_case(Path(args.case),
+                                  [f"workpiece.particles_over_height={args.rows}"]))
+    st = scene.state()
+    eng = CpuEngine(scene.options)
+    eng.prepare(st)
+    for k in range(args.advance_steps):
+        eng.step(st, scene.dt, k * scene.dt)
+    call = eng._args(st, PAIR_SUM_ARGS, scene.dt, 0.0)
+    acc = eng.arrays["acc"]
+
+    def timed(items):
+        call[0] = np.array(items, dtype=np.int64).reshape(-1, 3)
+        ts = []
+        for _ in range(args.calls):
+            acc[:] = 0.0   # the sums grow from call to call otherwise (their values unused)
+            t0 = time.perf_counter()
+            eng.pair_sums(*call)
+            ts.append(time.perf_counter() - t0)
+        return 1e6 * np.min(ts), 1e6 * np.median(ts)
+
+    items = eng.arrays["items"].copy()
+    print(f"{st.n} particles after {args.advance_steps} steps")
+    print("pair loop: fastest %.0f µs, median %.0f µs" % timed(items))
+    mech = st.mat[st.iv[MAT], MAT_MECHANICAL] > 0.5
+    for name, on in (("workpiece (mechanical)", mech), ("tool (thermal-only)", ~mech)):
+        if on.any():
+            ids = st.iv[PID, on]
+            fastest, _ = timed([(0, int(ids.min()), int(ids.max()) + 1)])
+            print(f"  {name}: {on.sum()} particles, {fastest:.0f} µs "
+                  f"({1e3 * fastest / on.sum():.0f} ns each; one chunk, one layer)")
+
+
+if __name__ == "__main__":
+    main()
