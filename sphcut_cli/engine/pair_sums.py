@@ -63,8 +63,9 @@ ROW_DX, ROW_DY, ROW_R2 = VIEW_FIELDS, VIEW_FIELDS + 1, VIEW_FIELDS + 2
 ROW_OUT = VIEW_FIELDS + 3  # then the 11 terms to the particle, the 11 to its neighbours
 SCRATCH_ROWS = ROW_OUT + 22
 # batches of at least this many particles take the blocks: their ~30 s more compilation is
-# then a small part of a run (a 29-row quick cut, 5 694 particles, runs ~200 s)
-BLOCKS_FROM_PARTICLES = 4000
+# then a small part of a run (a 29-row quick cut, 5 694 particles, runs ~200 s); the small
+# validation scenes (the rings at 1 mm spacing, 4 400 particles) stay below
+BLOCKS_FROM_PARTICLES = 5000
 
 
 def view_width(options):
