@@ -12,8 +12,8 @@ from ..physics.layout import (
 )
 from . import neighbours
 from .neighbour_lists import NeighbourLists
-from .pair_sums import (BLOCKS_FROM_PARTICLES, chunk_table, empty_sums, make_pair_sums,
-                        view_width)
+from .pair_sums import (BLOCKS_FROM_PARTICLES, chunk_table, empty_scratch, empty_sums,
+                        make_pair_sums, view_width)
 from .schedule import (
     FINISH, GATHER, REORDERED, PairSum, Primitive, all_passes, build_loop, rebuild_schedule,
     step_schedule,
@@ -24,7 +24,7 @@ from .schedule import (
 # them, would then not share.
 OPTS = dict(parallel=True, cache=False, error_model="numpy", boundscheck=False)
 PAIR_SUM_ARGS = ("items", "where", "s", "aux", "iv", "nstart", "nlist", "mat", "num", "acc",
-                 "views")
+                 "views", "scratch", "scratch_j")
 PAIR_LOOP = Primitive("pair_loop")   # the CPU's walk of the pairs, timed as a pass of its own
 
 
@@ -93,6 +93,8 @@ class CpuEngine:
             count=np.zeros(n, dtype=np.int64), nstart=np.zeros(n + 1, dtype=np.int64),
             nlist=np.zeros(self.lists.initial_capacity(n), dtype=np.int64),
             xref=np.zeros((2, n)), grid=g.int_params(), gf=g.float_params())
+        a = self.arrays
+        a["scratch"], a["scratch_j"] = empty_scratch(a["items"].shape[0])
         self.spare = {k: np.empty_like(getattr(state, k)) for k in REORDERED}
 
     def _args(self, state, names, dt, t):

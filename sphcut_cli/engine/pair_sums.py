@@ -68,6 +68,13 @@ SCRATCH_ROWS = ROW_OUT + 22
 BLOCKS_FROM_PARTICLES = 5000
 
 
+def empty_scratch(n_items):
+    """Each chunk's block scratch: (pair views, offsets and terms [n_items, rows × BLOCK],
+    neighbour indices [n_items, BLOCK]), allocated once, not every step."""
+    return (np.empty((n_items, SCRATCH_ROWS * BLOCK)),
+            np.empty((n_items, BLOCK), dtype=np.int64))
+
+
 def view_width(options):
     """Entries of a particle's row in the views: the corrected gradient's rows only with it."""
     return VIEW_FIELDS if options.gradient_correction else 17
@@ -76,8 +83,12 @@ def view_width(options):
 @lru_cache(maxsize=None)
 def make_pair_sums(options: PhysicsOptions, blocks=True):
     """The compiled pair loop of one physics build: pair_sums(items, where, s, aux, iv, nstart,
-    nlist, mat, num, acc, views) adds every listed pair closer than 2h into acc (engine particle
-    index); views (n × view_width, scratch) holds each particle's pair_view in a row."""
+    nlist, mat, num, acc, views, scratch, scratch_j) adds every listed pair closer than 2h into
+    acc (engine particle index); views (n × view_width) holds each particle's pair_view in a
+    row, scratch and scratch_j (empty_scratch) each chunk's block.
+
+    blocks: the pairs 32 at a time (vectorised; some 30 s more compilation), else one at a time;
+    the sums are the same bit for bit."""
     ph = make_physics(options)
     F = ph.F
     pair_constants, pair_view, pair_offset, pair_increments = (
@@ -217,25 +228,30 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
             acc[c, j, SUM_MIN_R2] = min(acc[c, j, SUM_MIN_R2], buf[ROW_R2 * B + m])
         return lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work
 
+    @njit(inline="always", cache=False)
+    def first_higher(pid, i, iv, nstart, nlist):
+        """The entry of particle i's list (id pid) where its neighbours of higher id begin: the
+        lists are in id order, and each pair is evaluated from its lower id's side."""
+        k0, k1 = nstart[i], nstart[i + 1]
+        while k0 < k1:
+            km = (k0 + k1) // 2
+            if iv[PID, nlist[km]] < pid:
+                k0 = km + 1
+            else:
+                k1 = km
+        return k0
+
     # the chunk's walk is its own function: the parallel loop's array analysis would take the
     # pair terms' tuples for shapes
     @njit(cache=False, error_model="numpy", boundscheck=False)
-    def walk_chunk(c, first, end_id, where, s, iv, nstart, nlist, views, pc, acc):
+    def walk_chunk(c, first, end_id, where, s, iv, nstart, nlist, views, pc, acc, buf, jb):
         r2max = pc[2]
-        buf = np.empty(SCRATCH_ROWS * B)
-        jb = np.empty(B, dtype=np.int64)
         for pid in range(first, end_id):
             i = where[pid]
             a = load_view(views, i * VW, 1)
             xi, yi, mechanical = a[0], a[1], a[16]
             end = nstart[i + 1]
-            k0, k1 = nstart[i], end   # the first neighbour of higher id: lists are in id order
-            while k0 < k1:
-                km = (k0 + k1) // 2
-                if iv[PID, nlist[km]] < pid:
-                    k0 = km + 1
-                else:
-                    k1 = km
+            k0 = first_higher(pid, i, iv, nstart, nlist)
             sums = (acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3], acc[c, i, 4],
                     acc[c, i, 5], acc[c, i, 6], acc[c, i, 7], acc[c, i, 8], acc[c, i, 9],
                     acc[c, i, 10])
@@ -268,13 +284,14 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
             acc[c, i, SUM_MIN_R2] = mind2
 
     @njit(parallel=True, cache=False, error_model="numpy", boundscheck=False)
-    def pair_sums_in_blocks(items, where, s, aux, iv, nstart, nlist, mat, num, acc, views):
+    def pair_sums_in_blocks(items, where, s, aux, iv, nstart, nlist, mat, num, acc, views,
+                            scratch, scratch_j):
         pc = pair_constants(num)
         for i in prange(s.shape[1]):   # what each particle shows its neighbours, in a row
             store_view(pair_view(i, s, aux, iv, mat), views, i * VW, 1)
         for item in prange(items.shape[0]):
             walk_chunk(items[item, 0], items[item, 1], items[item, 2], where, s, iv, nstart,
-                       nlist, views, pc, acc)
+                       nlist, views, pc, acc, scratch[item], scratch_j[item])
 
     @njit(cache=False, error_model="numpy", boundscheck=False)
     def walk_pairs(c, first, end_id, where, s, aux, iv, nstart, nlist, mat, pc, acc):
@@ -286,13 +303,7 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
             a = pair_view(i, s, aux, iv, mat)
             xi, yi = a[0], a[1]
             end = nstart[i + 1]
-            k0, k1 = nstart[i], end   # the first neighbour of higher id: lists are in id order
-            while k0 < k1:
-                km = (k0 + k1) // 2
-                if iv[PID, nlist[km]] < pid:
-                    k0 = km + 1
-                else:
-                    k1 = km
+            k0 = first_higher(pid, i, iv, nstart, nlist)
             lxx, lxy, lyx, lyy = acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3]
             ax, ay, xsx, xsy = acc[c, i, 4], acc[c, i, 5], acc[c, i, 6], acc[c, i, 7]
             heat, visc, work = acc[c, i, 8], acc[c, i, 9], acc[c, i, 10]
@@ -334,7 +345,8 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
 
 
     @njit(parallel=True, cache=False, error_model="numpy", boundscheck=False)
-    def pair_sums_one_at_a_time(items, where, s, aux, iv, nstart, nlist, mat, num, acc, views):
+    def pair_sums_one_at_a_time(items, where, s, aux, iv, nstart, nlist, mat, num, acc, views,
+                                scratch, scratch_j):
         pc = pair_constants(num)
         for item in prange(items.shape[0]):
             walk_pairs(items[item, 0], items[item, 1], items[item, 2], where, s, aux, iv, nstart,
