@@ -11,6 +11,7 @@ from ..physics.layout import (
     M, MAT, MAT_G, MAT_K, MAT_MECHANICAL, MAT_RHO0, PID, RHO, SXX, SXY, SYY, SZZ,
 )
 from . import neighbours
+from .compile_cache import keyed
 from .neighbour_lists import NeighbourLists
 from .pair_sums import (BLOCKS_FROM_PARTICLES, chunk_table, empty_scratch, empty_sums,
                         make_pair_sums, view_width)
@@ -32,12 +33,13 @@ PAIR_LOOP = Primitive("pair_loop")   # the CPU's walk of the pairs, timed as a p
 def make_cpu_kernels(options: PhysicsOptions):
     """{pass name: compiled prange loop} for one physics build, plus "derived"."""
     ph = make_physics(options)
-    loops = {name: njit(**OPTS)(build_loop(p, "cpu", ph, {"prange": prange}))
+    loops = {name: keyed(njit(**OPTS)(build_loop(p, "cpu", ph, {"prange": prange})),
+                         f"cpu.{name}", options)
              for name, p in all_passes(options, "cpu").items() if p != GATHER}
     # the gather, the CPU's reference only, runs serially: the parallel loop's array analysis
     # takes the pair terms' tuples for shapes
-    loops[GATHER.name] = njit(**dict(OPTS, parallel=False))(
-        build_loop(GATHER, "cpu", ph, {"prange": range}))
+    loops[GATHER.name] = keyed(njit(**dict(OPTS, parallel=False))(
+        build_loop(GATHER, "cpu", ph, {"prange": range})), f"cpu.{GATHER.name}", options)
 
     elastic_energy_density, pressure, von_mises = (ph.elastic_energy_density, ph.pressure,
                                                    ph.von_mises)
@@ -56,7 +58,7 @@ def make_cpu_kernels(options: PhysicsOptions):
             out[2, i] = s[M, i] / s[RHO, i] * elastic_energy_density(
                 p, mat[m, MAT_K], s[SXX, i], s[SXY, i], s[SYY, i], s[SZZ, i], mat[m, MAT_G])
 
-    loops["derived"] = derived
+    loops["derived"] = keyed(derived, "cpu.derived", options)
     return loops
 
 

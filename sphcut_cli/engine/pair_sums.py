@@ -16,6 +16,7 @@ from numba import njit, prange
 from ..physics.build import PhysicsOptions, make_physics
 from ..physics.layout import CASE, MAT, MAT_MECHANICAL, N_SUMS, PID, SUM_MIN_R2
 from ..physics.rates import THERMAL_VIEW
+from .compile_cache import keyed
 
 # chunks per case: two threads' work for a single run; a fixed number (not the thread count),
 # so that the sums' order, and so the numbers, do not depend on the machine
@@ -352,4 +353,6 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
             walk_pairs(items[item, 0], items[item, 1], items[item, 2], where, s, aux, iv, nstart,
                        nlist, mat, pc, acc)
 
-    return pair_sums_in_blocks if blocks else pair_sums_one_at_a_time
+    if blocks:
+        return keyed(pair_sums_in_blocks, "pair_sums.blocks", options)
+    return keyed(pair_sums_one_at_a_time, "pair_sums.one_at_a_time", options)

@@ -131,7 +131,9 @@ def build_loop(p, kind, bodies, namespace):
     """The plain Python function of pass p (see loop_source), its bodies taken from `bodies`
     (an object with the *_i functions as attributes); namespace supplies prange or cuda."""
     assert "iv" in p.args, p   # the loop's length
-    scope = dict(namespace)
+    # a module name: a loop loaded from the disk cache (engine.compile_cache) rebuilds its
+    # environment from the module that defines it
+    scope = dict(namespace, __name__=__name__)
     scope.update({b: getattr(bodies, b) for b in p.bodies})
     exec(compile(loop_source(p, kind), f"<sphcut pass {p.name}>", "exec"), scope)
     return scope[p.name]

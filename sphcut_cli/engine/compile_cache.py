@@ -1,0 +1,124 @@
+"""The CPU loops' machine code kept on disk between processes, keyed by all of sphcut's source.
+
+The engine's loops are generated per physics build (engine.schedule writes their source; the
+pair loop is a closure over the build's functions), which numba's own cache cannot key: it hashes
+the file that defines a function, not the functions it calls, and a closure's captured
+dispatchers differ from process to process. Here each loop's entry is keyed by a digest of every
+source file of the package (so an edit anywhere, in the physics a loop inlines included,
+compiles anew), the library versions, the physics build and the loop's name; numba checks the
+CPU model and its features itself. A process that finds the entry loads the loop in about a
+second instead of compiling it (some 25 s for a cut's loops, 30 s more with the pair blocks).
+
+Where: $SPHCUT_CACHE_DIR, else numba's $NUMBA_CACHE_DIR, else ~/.cache/sphcut;
+SPHCUT_CACHE_DIR=off compiles every process, as numba does without a cache.
+"""
+import hashlib
+import os
+import sys
+from functools import lru_cache
+from pathlib import Path
+
+import llvmlite
+import numba
+import numpy as np
+from numba.core.caching import (
+    CompileResultCacheImpl, FunctionCache, IndexDataCacheFile, _CacheLocator,
+)
+
+PACKAGE = Path(__file__).resolve().parents[1]
+
+
+def source_digest(root=PACKAGE):
+    """sha256 of every .py file under root (names and contents, in name order) and of the
+    versions of Python, numba, llvmlite and numpy."""
+    h = hashlib.sha256()
+    for path in sorted(Path(root).rglob("*.py")):
+        h.update(str(path.relative_to(root)).encode())
+        h.update(b"\0")
+        h.update(path.read_bytes())
+        h.update(b"\0")
+    for version in (sys.version, numba.__version__, llvmlite.__version__, np.__version__):
+        h.update(version.encode())
+    return h.hexdigest()
+
+
+@lru_cache(maxsize=1)
+def package_digest():
+    return source_digest(PACKAGE)
+
+
+def cache_dir():
+    """The cache's folder, or None where caching is off."""
+    where = os.environ.get("SPHCUT_CACHE_DIR")
+    if where is not None:
+        return None if where.strip().lower() in ("", "0", "off", "no", "false") else where
+    if numba.config.CACHE_DIR:
+        return os.path.join(numba.config.CACHE_DIR, "sphcut")
+    return os.path.join(os.path.expanduser("~"), ".cache", "sphcut")
+
+
+def entry_key(name, build, digest=None):
+    """The key of loop `name` of physics build `build` (its repr) under a source digest."""
+    text = "\0".join((digest or package_digest(), name, repr(build)))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+class _KeyLocator(_CacheLocator):
+    """A fixed folder; the key stands in for numba's source stamp."""
+
+    def __init__(self, path, key):
+        self._path, self._key, self._py_file = path, key, f"<sphcut loop {key[:12]}>"
+
+    def get_cache_path(self):
+        return self._path
+
+    def get_source_stamp(self):
+        return self._key
+
+    def get_disambiguator(self):
+        return self._key[:20]
+
+    @classmethod
+    def from_function(cls, py_func, py_file):
+        return None   # never chosen by numba's own search
+
+
+class _KeyImpl(CompileResultCacheImpl):
+    def __init__(self, locator, name):   # no source file to look for: the locator is given
+        self._lineno = 0
+        self._locator = locator
+        self._filename_base = self.get_filename_base(name, getattr(sys, "abiflags", ""))
+
+
+class KeyedCache(FunctionCache):
+    """numba's per-function cache, with the file name and index key taken from `key`."""
+
+    def __init__(self, py_func, path, name, key):
+        self._name = repr(py_func)
+        self._py_func = py_func
+        self._key = key
+        self._impl = _KeyImpl(_KeyLocator(path, key), name)
+        self._cache_path = path
+        self._cache_file = IndexDataCacheFile(cache_path=path,
+                                              filename_base=self._impl.filename_base,
+                                              source_stamp=key)
+        self.enable()
+
+    def _index_key(self, sig, codegen):
+        return (sig, codegen.magic_tuple(), self._key)
+
+
+def keyed(dispatcher, name, build=None):
+    """The numba dispatcher, its compiled code kept on disk under entry_key(name, build) (see
+    the module's doc); unchanged where caching is off or the folder cannot be written."""
+    path = cache_dir()
+    if path is None:
+        return dispatcher
+    try:
+        os.makedirs(path, exist_ok=True)
+    except OSError:
+        return dispatcher
+    if not os.access(path, os.W_OK):
+        return dispatcher
+    dispatcher._cache = KeyedCache(dispatcher.py_func, path, name, entry_key(name, build))
+    return dispatcher
