@@ -55,13 +55,13 @@ def test_a_case_has_the_same_rates_bit_for_bit_alone_and_in_a_batch():
 
 @pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two threads")
 def test_the_rates_do_not_depend_on_the_thread_count():
-    runs = []
+    runs, before = [], numba.get_num_threads()
     for threads in (1, 2):
         numba.set_num_threads(threads)
         try:
             runs.append(rates(batch(4)))
         finally:
-            numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+            numba.set_num_threads(before)
     np.testing.assert_array_equal(runs[0], runs[1])
 
 
