@@ -110,9 +110,10 @@ class KeyedCache(FunctionCache):
 
 def keyed(dispatcher, name, build=None):
     """The numba dispatcher, its compiled code kept on disk under entry_key(name, build) (see
-    the module's doc); unchanged where caching is off or the folder cannot be written."""
+    the module's doc); unchanged where caching is off, the folder cannot be written or numba
+    does not compile (NUMBA_DISABLE_JIT=1 leaves plain functions)."""
     path = cache_dir()
-    if path is None:
+    if path is None or not hasattr(dispatcher, "py_func"):
         return dispatcher
     try:
         os.makedirs(path, exist_ok=True)
