@@ -9,12 +9,14 @@ compiles anew), the library versions, the physics build and the loop's name; num
 CPU model and its features itself. A process that finds the entry loads the loop in about a
 second instead of compiling it (some 25 s for a cut's loops, 30 s more with the pair blocks).
 
+An entry that cannot be read or written is compiled, with a warning: the cache never fails a run.
 Where: $SPHCUT_CACHE_DIR, else numba's $NUMBA_CACHE_DIR, else ~/.cache/sphcut;
 SPHCUT_CACHE_DIR=off compiles every process, as numba does without a cache.
 """
 import hashlib
 import os
 import sys
+import warnings
 from functools import lru_cache
 from pathlib import Path
 
@@ -106,6 +108,23 @@ class KeyedCache(FunctionCache):
 
     def _index_key(self, sig, codegen):
         return (sig, codegen.magic_tuple(), self._key)
+
+    def load_overload(self, sig, target_context):
+        # an entry that cannot be read (cut short by a full disk or a killed process, or
+        # written by another build of the libraries) is compiled anew, never a failed run
+        try:
+            return super().load_overload(sig, target_context)
+        except Exception as err:
+            warnings.warn(f"sphcut: compiling {self._impl.filename_base} again: its cached code "
+                          f"in {self._cache_path} could not be loaded ({err!r})")
+            return None
+
+    def save_overload(self, sig, data):
+        try:
+            super().save_overload(sig, data)
+        except Exception as err:   # the run goes on; the next one compiles again
+            warnings.warn(f"sphcut: {self._impl.filename_base} not cached in "
+                          f"{self._cache_path} ({err!r})")
 
 
 def keyed(dispatcher, name, build=None):

@@ -1,7 +1,7 @@
 """The loops' code kept on disk (engine.compile_cache): a second process loads every loop it
 needs instead of compiling it and computes the same numbers bit for bit as a process that
-compiled them; any change to the package's source, the physics build or the loop's name gives
-another key."""
+compiled them, and one that finds the entries damaged compiles them again; any change to the
+package's source, the physics build or the loop's name gives another key."""
 import json
 import os
 import subprocess
@@ -50,6 +50,11 @@ def test_a_second_process_loads_the_loops_and_computes_the_same_numbers(tmp_path
     assert second["misses"] == 0 and second["hits"] == first["misses"]
     assert uncached["hits"] == 0   # compiled again
     assert second["T"] == first["T"] == uncached["T"]
+    # entries cut short (a full disk, a killed process) are compiled again, the same numbers
+    for entry in (tmp_path / "cache").glob("*.nbc"):
+        entry.write_bytes(entry.read_bytes()[:100])
+    damaged = steps_in_a_new_process(tmp_path / "cache")
+    assert damaged["hits"] == 0 and damaged["T"] == first["T"]
     # conduction ran, and conserved the heat (equal masses and heat capacities: Σ T)
     assert max(abs(a - b) for a, b in zip(first["T"], first["T0"])) > 1e-3
     assert abs(sum(first["T"]) - sum(first["T0"])) < 1e-10 * sum(first["T0"])
