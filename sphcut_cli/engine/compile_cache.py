@@ -31,15 +31,17 @@ PACKAGE = Path(__file__).resolve().parents[1]
 
 
 def source_digest(root=PACKAGE):
-    """sha256 of every .py file under root (names and contents, in name order) and of the
-    versions of Python, numba, llvmlite and numpy."""
+    """sha256 of every .py file under root (names and contents, in name order), of the
+    versions of Python, numba, llvmlite and numpy, and of numba's settings that change the
+    code it makes (NUMBA_OPT, NUMBA_BOUNDSCHECK)."""
     h = hashlib.sha256()
     for path in sorted(Path(root).rglob("*.py")):
         h.update(str(path.relative_to(root)).encode())
         h.update(b"\0")
         h.update(path.read_bytes())
         h.update(b"\0")
-    for version in (sys.version, numba.__version__, llvmlite.__version__, np.__version__):
+    for version in (sys.version, numba.__version__, llvmlite.__version__, np.__version__,
+                    str(numba.config.OPT), str(numba.config.BOUNDSCHECK)):
         h.update(version.encode())
     return h.hexdigest()
 
