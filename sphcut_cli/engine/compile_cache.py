@@ -142,5 +142,9 @@ def keyed(dispatcher, name, build=None):
         return dispatcher
     if not os.access(path, os.W_OK):
         return dispatcher
-    dispatcher._cache = KeyedCache(dispatcher.py_func, path, name, entry_key(name, build))
+    try:
+        dispatcher._cache = KeyedCache(dispatcher.py_func, path, name, entry_key(name, build))
+    except Exception as err:   # numba's cache internals changed: compile, as without a cache
+        warnings.warn(f"sphcut: {name} is compiled in every process: numba's cache could not be "
+                      f"set up ({err!r})")
     return dispatcher
