@@ -66,7 +66,8 @@ class CpuEngine:
     """Advances a host State with numba-parallel loops (NUMBA_NUM_THREADS threads). gather=True
     sums the pairs as the CUDA engine does (each from both sides): the reference the CPU's own
     pair sums (engine.pair_sums) are tested against. blocks: the pair sums 32 pairs at a time
-    (True), one at a time (False), or by the batch's size (None: from BLOCKS_FROM_PARTICLES);
+    (True), one at a time (False), or by the first batch's size (None: from
+    BLOCKS_FROM_PARTICLES, kept when cases leave the batch);
     the same numbers either way."""
 
     name = "cpu"
@@ -82,8 +83,11 @@ class CpuEngine:
 
     def prepare(self, state):
         self.lists = NeighbourLists.for_state(state)
-        blocks = state.n >= BLOCKS_FROM_PARTICLES if self.blocks is None else self.blocks
-        self.pair_sums = make_pair_sums(self.options, blocks)
+        if self.blocks is None:
+            # chosen at the first batch and kept when cases leave it: a smaller batch would
+            # otherwise compile the other walk mid-run for the same sums
+            self.blocks = state.n >= BLOCKS_FROM_PARTICLES
+        self.pair_sums = make_pair_sums(self.options, self.blocks)
         n, g = state.n, self.lists.grid
         self.arrays = dict(
             start=np.zeros(g.cells_per_case * g.n_cases + 1, dtype=np.int64),

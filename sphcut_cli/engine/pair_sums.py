@@ -242,6 +242,20 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
                 k1 = km
         return k0
 
+    @njit(inline="always", cache=False)
+    def sums_of(acc, c, i):
+        """Particle i's 11 pair sums in layer c of acc (physics.layout: L, a, XSPH, heat, the
+        two power books), as a tuple."""
+        return (acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3], acc[c, i, 4],
+                acc[c, i, 5], acc[c, i, 6], acc[c, i, 7], acc[c, i, 8], acc[c, i, 9],
+                acc[c, i, 10])
+
+    @njit(inline="always", cache=False)
+    def put_sums(acc, c, i, sums):
+        """sums (as sums_of returns them) back into layer c of acc."""
+        (acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3], acc[c, i, 4], acc[c, i, 5],
+         acc[c, i, 6], acc[c, i, 7], acc[c, i, 8], acc[c, i, 9], acc[c, i, 10]) = sums
+
     # the chunk's walk is its own function: the parallel loop's array analysis would take the
     # pair terms' tuples for shapes
     @njit(cache=False, error_model="numpy", boundscheck=False)
@@ -253,9 +267,7 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
             xi, yi, mechanical = a[0], a[1], a[16]
             end = nstart[i + 1]
             k0 = first_higher(pid, i, iv, nstart, nlist)
-            sums = (acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3], acc[c, i, 4],
-                    acc[c, i, 5], acc[c, i, 6], acc[c, i, 7], acc[c, i, 8], acc[c, i, 9],
-                    acc[c, i, 10])
+            sums = sums_of(acc, c, i)
             mind2 = acc[c, i, SUM_MIN_R2]
             nm = 0
             for k in range(k0, end):
@@ -280,8 +292,7 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
                     nm = 0
             if nm > 0:
                 sums = flush(a, buf, jb, nm, pc, c, acc, sums)
-            (acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3], acc[c, i, 4], acc[c, i, 5],
-             acc[c, i, 6], acc[c, i, 7], acc[c, i, 8], acc[c, i, 9], acc[c, i, 10]) = sums
+            put_sums(acc, c, i, sums)
             acc[c, i, SUM_MIN_R2] = mind2
 
     @njit(parallel=True, cache=False, error_model="numpy", boundscheck=False)
@@ -305,9 +316,7 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
             xi, yi = a[0], a[1]
             end = nstart[i + 1]
             k0 = first_higher(pid, i, iv, nstart, nlist)
-            lxx, lxy, lyx, lyy = acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3]
-            ax, ay, xsx, xsy = acc[c, i, 4], acc[c, i, 5], acc[c, i, 6], acc[c, i, 7]
-            heat, visc, work = acc[c, i, 8], acc[c, i, 9], acc[c, i, 10]
+            lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work = sums_of(acc, c, i)
             mind2 = acc[c, i, SUM_MIN_R2]
             for k in range(k0, end):
                 j = nlist[k]
@@ -339,9 +348,7 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
                 acc[c, j, 9] += to_j[9]
                 acc[c, j, 10] += to_j[10]
                 acc[c, j, SUM_MIN_R2] = min(acc[c, j, SUM_MIN_R2], r2)
-            acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3] = lxx, lxy, lyx, lyy
-            acc[c, i, 4], acc[c, i, 5], acc[c, i, 6], acc[c, i, 7] = ax, ay, xsx, xsy
-            acc[c, i, 8], acc[c, i, 9], acc[c, i, 10] = heat, visc, work
+            put_sums(acc, c, i, (lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work))
             acc[c, i, SUM_MIN_R2] = mind2
 
 
