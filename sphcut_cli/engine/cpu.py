@@ -14,7 +14,7 @@ from . import neighbours
 from .compile_cache import keyed
 from .neighbour_lists import NeighbourLists
 from .pair_sums import (BLOCKS_FROM_PARTICLES, chunk_table, empty_scratch, empty_sums,
-                        make_pair_sums, view_width)
+                        make_pair_sums, view_width, walk_lists)
 from .schedule import (
     FINISH, GATHER, REORDERED, PairSum, Primitive, all_passes, build_loop, rebuild_schedule,
     step_schedule,
@@ -24,7 +24,7 @@ from .schedule import (
 # with it the realisation of the under-resolved chip, which the CUDA engine, compiled without
 # them, would then not share.
 OPTS = dict(parallel=True, cache=False, error_model="numpy", boundscheck=False)
-PAIR_SUM_ARGS = ("items", "where", "s", "aux", "iv", "nstart", "nlist", "mat", "num", "acc",
+PAIR_SUM_ARGS = ("items", "where", "s", "aux", "iv", "wbeg", "wend", "wlist", "mat", "num", "acc",
                  "views", "scratch", "scratch_j")
 PAIR_LOOP = Primitive("pair_loop")   # the CPU's walk of the pairs, timed as a pass of its own
 
@@ -97,7 +97,10 @@ class CpuEngine:
             items=chunk_table(state.iv, state.mat), acc=empty_sums(n),
             views=np.empty(n * view_width(self.options)),
             count=np.zeros(n, dtype=np.int64), nstart=np.zeros(n + 1, dtype=np.int64),
+            wbeg=np.zeros(int(state.iv[PID].max()) + 1, dtype=np.int64),
+            wend=np.zeros(int(state.iv[PID].max()) + 1, dtype=np.int64),
             nlist=np.zeros(self.lists.initial_capacity(n), dtype=np.int64),
+            wlist=np.zeros(self.lists.initial_capacity(n), dtype=np.int64),
             xref=np.zeros((2, n)), grid=g.int_params(), gf=g.float_params())
         a = self.arrays
         a["scratch"], a["scratch_j"] = empty_scratch(a["items"].shape[0])
@@ -148,6 +151,9 @@ class CpuEngine:
         if self.lists.needs_rebuild(lambda: neighbours.max_drift2(state.s, self.arrays["xref"])):
             for item in self.rebuild_steps:
                 self._run(item, state, dt, t)
+            a = self.arrays
+            walk_lists(a["items"], a["where"], state.iv, a["nstart"], a["nlist"], a["wbeg"],
+                       a["wend"], a["wlist"])
             self.lists.rebuilt()
 
     def sort_by_cell(self, state, dt, t):
@@ -165,6 +171,7 @@ class CpuEngine:
         total = neighbours.prefix_sum(a["count"], a["nstart"])
         if total > a["nlist"].shape[0]:
             a["nlist"] = np.zeros(self.lists.grown_capacity(total), dtype=np.int64)
+            a["wlist"] = np.zeros_like(a["nlist"])
 
     def profile(self, on=True):
         """Time each pass of the following steps into self.pass_time {name: s} (or stop)."""

@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..physics.build import PhysicsOptions, make_physics
-from ..physics.layout import CASE, MAT, MAT_MECHANICAL, N_SUMS, PID, SUM_MIN_R2
+from ..physics.layout import CASE, MAT, MAT_MECHANICAL, N_SUMS, PID, SUM_MIN_R2, X, Y
 from ..physics.rates import THERMAL_VIEW
 from .compile_cache import keyed
 
@@ -48,6 +48,47 @@ def chunk_table(iv, mat):
     return np.array(items, dtype=np.int64).reshape(-1, 3)
 
 
+@njit(inline="always", cache=True)
+def first_higher(pid, i, iv, nstart, nlist):
+    """The entry of particle i's list (id pid, its list in id order) where its neighbours of
+    higher id begin, by bisection."""
+    k0, k1 = nstart[i], nstart[i + 1]
+    while k0 < k1:
+        km = (k0 + k1) // 2
+        if iv[PID, nlist[km]] < pid:
+            k0 = km + 1
+        else:
+            k1 = km
+    return k0
+
+
+@njit(parallel=True, cache=True, error_model="numpy", boundscheck=False)
+def walk_lists(items, where, iv, nstart, nlist, wbeg, wend, wlist):
+    """The lists as the pair loop walks them, built once per list build: for every chunk
+    (chunk_table), in id order, each particle's neighbours of higher id (each pair is evaluated
+    from its lower id's side) in wlist[wbeg[id]:wend[id]]. The walk then reads its lists in the
+    order it stores them, not scattered over memory in the particles' cell order."""
+    n_items = items.shape[0]
+    size = np.zeros(n_items + 1, dtype=np.int64)
+    for item in prange(n_items):
+        n = 0
+        for pid in range(items[item, 1], items[item, 2]):
+            i = where[pid]
+            n += nstart[i + 1] - first_higher(pid, i, iv, nstart, nlist)
+        size[item + 1] = n
+    for item in range(n_items):
+        size[item + 1] += size[item]
+    for item in prange(n_items):
+        w = size[item]
+        for pid in range(items[item, 1], items[item, 2]):
+            i = where[pid]
+            wbeg[pid] = w
+            for k in range(first_higher(pid, i, iv, nstart, nlist), nstart[i + 1]):
+                wlist[w] = nlist[k]
+                w += 1
+            wend[pid] = w
+
+
 def empty_sums(n_id):
     """acc[chunk, particle, sum] as rates_finish_i leaves it: zeros, the smallest r² at 1e30."""
     acc = np.zeros((CHUNKS, n_id, N_SUMS))
@@ -72,7 +113,7 @@ BLOCKS_FROM_PARTICLES = 5000
 def empty_scratch(n_items):
     """Each chunk's block scratch: (pair views, offsets and terms [n_items, rows × BLOCK],
     neighbour indices [n_items, BLOCK]), allocated once, not every step."""
-    return (np.empty((n_items, SCRATCH_ROWS * BLOCK)),
+    return (np.zeros((n_items, SCRATCH_ROWS * BLOCK)),
             np.empty((n_items, BLOCK), dtype=np.int64))
 
 
@@ -98,6 +139,8 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
     VW = view_width(options)
     zero, four = F(0.0), F(4.0)
     B = BLOCK
+    U = np.uint64   # an index known not to be negative: no wrap-around code
+    LANES = 64 // np.dtype(F).itemsize   # a 512-bit vector (two 256-bit ones, four 128-bit)
 
     @njit(inline="always", cache=False)
     def store_view(v, buf, o, st):
@@ -182,6 +225,14 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
             buf[o + 21 * B] = to_j[10]
 
     @njit(inline="always", cache=False)
+    def whole_vectors(nm):
+        """The block's columns evaluated for nm pairs: nm rounded up to whole vectors, so that
+        no pair is left to the compiler's one-at-a-time remainder loop (each costs about a
+        vector's time). The columns beyond nm hold an earlier pair's finite values (the scratch
+        starts zeroed); their terms are not added."""
+        return min(B, (nm + LANES - 1) // LANES * LANES)
+
+    @njit(inline="always", cache=False)
     def thermal_only(a):
         """A thermal-only particle's pair_view, its `carries stress` a constant False."""
         return (a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9], a[10], a[11], a[12],
@@ -189,58 +240,46 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
                 a[24], a[25], a[26])
 
     @njit(inline="always", cache=False)
-    def flush(a, buf, jb, nm, pc, c, acc, sums):
+    def add_block(a, buf, jb, nm, pc, c, acc, sums):
         """The block's pairs into particle a's sums (returned) and its neighbours' (in acc), in
-        list order, as one pair at a time adds them."""
+        list order."""
         # what holds for the whole block as constants, so that the compiler drops the code they
         # rule out (a vectorised loop computes both sides of a branch): a thermal-only
         # particle's pairs carry heat alone; Gray's usual exponent gives f⁴ by two
         # multiplications, not a pow() call that would keep the loop from being vectorised
         lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work = sums
         if not a[16]:
-            block_increments(thermal_only(a), buf, nm, pc)
+            block_increments(thermal_only(a), buf, whole_vectors(nm), pc)
             o = (ROW_OUT + 8) * B
             for m in range(nm):   # the other terms are zero
-                heat += buf[o + m]
-                j = jb[m]
-                acc[c, j, 8] += buf[o + 11 * B + m]
-                acc[c, j, SUM_MIN_R2] = min(acc[c, j, SUM_MIN_R2], buf[ROW_R2 * B + m])
+                heat += buf[U(o + m)]
+                j = U(jb[U(m)])
+                acc[U(c), j, 8] += buf[U(o + 11 * B + m)]
+                acc[U(c), j, SUM_MIN_R2] = min(acc[U(c), j, SUM_MIN_R2], buf[U(ROW_R2 * B + m)])
             return lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work
         if pc[6] == four:
-            block_increments(a, buf, nm, (pc[0], pc[1], pc[2], pc[3], pc[4], pc[5], four, pc[7]))
+            block_increments(a, buf, whole_vectors(nm),
+                             (pc[0], pc[1], pc[2], pc[3], pc[4], pc[5], four, pc[7]))
         else:
-            block_increments(a, buf, nm, pc)
+            block_increments(a, buf, whole_vectors(nm), pc)
         for m in range(nm):
             o = ROW_OUT * B + m
-            lxx += buf[o]
-            lxy += buf[o + B]
-            lyx += buf[o + 2 * B]
-            lyy += buf[o + 3 * B]
-            ax += buf[o + 4 * B]
-            ay += buf[o + 5 * B]
-            xsx += buf[o + 6 * B]
-            xsy += buf[o + 7 * B]
-            heat += buf[o + 8 * B]
-            visc += buf[o + 9 * B]
-            work += buf[o + 10 * B]
-            j = jb[m]
+            lxx += buf[U(o)]
+            lxy += buf[U(o + B)]
+            lyx += buf[U(o + 2 * B)]
+            lyy += buf[U(o + 3 * B)]
+            ax += buf[U(o + 4 * B)]
+            ay += buf[U(o + 5 * B)]
+            xsx += buf[U(o + 6 * B)]
+            xsy += buf[U(o + 7 * B)]
+            heat += buf[U(o + 8 * B)]
+            visc += buf[U(o + 9 * B)]
+            work += buf[U(o + 10 * B)]
+            j = U(jb[U(m)])
             for f in range(11):
-                acc[c, j, f] += buf[o + (11 + f) * B]
-            acc[c, j, SUM_MIN_R2] = min(acc[c, j, SUM_MIN_R2], buf[ROW_R2 * B + m])
+                acc[U(c), j, U(f)] += buf[U(o + (11 + f) * B)]
+            acc[U(c), j, SUM_MIN_R2] = min(acc[U(c), j, SUM_MIN_R2], buf[U(ROW_R2 * B + m)])
         return lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work
-
-    @njit(inline="always", cache=False)
-    def first_higher(pid, i, iv, nstart, nlist):
-        """The entry of particle i's list (id pid) where its neighbours of higher id begin: the
-        lists are in id order, and each pair is evaluated from its lower id's side."""
-        k0, k1 = nstart[i], nstart[i + 1]
-        while k0 < k1:
-            km = (k0 + k1) // 2
-            if iv[PID, nlist[km]] < pid:
-                k0 = km + 1
-            else:
-                k1 = km
-        return k0
 
     @njit(inline="always", cache=False)
     def sums_of(acc, c, i):
@@ -256,57 +295,69 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
         (acc[c, i, 0], acc[c, i, 1], acc[c, i, 2], acc[c, i, 3], acc[c, i, 4], acc[c, i, 5],
          acc[c, i, 6], acc[c, i, 7], acc[c, i, 8], acc[c, i, 9], acc[c, i, 10]) = sums
 
+    @njit(inline="always", cache=False)
+    def flush(i, views, buf, jb, nm, pc, c, acc):
+        """The block's nm pairs of particle i (their neighbours' indices in jb, offsets in buf):
+        the neighbours' views into the block, then each pair's terms into i's sums and its
+        neighbour's, in list order, as one pair at a time adds them."""
+        a = load_view(views, i * VW, 1)
+        if a[16]:
+            for m in range(nm):
+                o = jb[U(m)] * VW
+                for f in range(VW):
+                    buf[U(f * B + m)] = views[U(o + f)]
+        else:
+            for m in range(nm):
+                o = jb[U(m)] * VW
+                for f in THERMAL_VIEW:
+                    buf[U(f * B + m)] = views[U(o + f)]
+        put_sums(acc, c, i, add_block(a, buf, jb, nm, pc, c, acc, sums_of(acc, c, i)))
+
     # the chunk's walk is its own function: the parallel loop's array analysis would take the
     # pair terms' tuples for shapes
     @njit(cache=False, error_model="numpy", boundscheck=False)
-    def walk_chunk(c, first, end_id, where, s, iv, nstart, nlist, views, pc, acc, buf, jb):
+    def walk_chunk(c, first, end_id, where, s, wbeg, wend, wlist, views, pc, acc, buf, jb):
+        # a particle's list entries of higher id are gathered B at a time without a branch on
+        # the distance (half of them lie beyond 2h, in no predictable order): every entry is
+        # written at the block's end, which moves on only for those within 2h
         r2max = pc[2]
         for pid in range(first, end_id):
             i = where[pid]
-            a = load_view(views, i * VW, 1)
-            xi, yi, mechanical = a[0], a[1], a[16]
-            end = nstart[i + 1]
-            k0 = first_higher(pid, i, iv, nstart, nlist)
-            sums = sums_of(acc, c, i)
+            xi, yi = s[X, i], s[Y, i]
+            k, end = wbeg[pid], wend[pid]
             mind2 = acc[c, i, SUM_MIN_R2]
             nm = 0
-            for k in range(k0, end):
-                j = nlist[k]
-                dx, dy, r2 = pair_offset(xi, yi, s, j)
-                if r2 >= r2max:
-                    continue
-                mind2 = min(mind2, r2)
-                if mechanical:
-                    for f in range(VW):
-                        buf[f * B + nm] = views[j * VW + f]
-                else:
-                    for f in THERMAL_VIEW:
-                        buf[f * B + nm] = views[j * VW + f]
-                buf[ROW_DX * B + nm] = dx
-                buf[ROW_DY * B + nm] = dy
-                buf[ROW_R2 * B + nm] = r2
-                jb[nm] = j
-                nm += 1
+            while k < end:
+                while k < end and nm < B:
+                    j = wlist[U(k)]
+                    dx, dy, r2 = pair_offset(xi, yi, s, U(j))
+                    inside = r2 < r2max
+                    mind2 = min(mind2, r2 if inside else mind2)
+                    jb[U(nm)] = j
+                    buf[U(ROW_DX * B + nm)] = dx
+                    buf[U(ROW_DY * B + nm)] = dy
+                    buf[U(ROW_R2 * B + nm)] = r2
+                    nm += inside
+                    k += 1
                 if nm == B:
-                    sums = flush(a, buf, jb, nm, pc, c, acc, sums)
+                    flush(i, views, buf, jb, nm, pc, c, acc)
                     nm = 0
             if nm > 0:
-                sums = flush(a, buf, jb, nm, pc, c, acc, sums)
-            put_sums(acc, c, i, sums)
+                flush(i, views, buf, jb, nm, pc, c, acc)
             acc[c, i, SUM_MIN_R2] = mind2
 
     @njit(parallel=True, cache=False, error_model="numpy", boundscheck=False)
-    def pair_sums_in_blocks(items, where, s, aux, iv, nstart, nlist, mat, num, acc, views,
+    def pair_sums_in_blocks(items, where, s, aux, iv, wbeg, wend, wlist, mat, num, acc, views,
                             scratch, scratch_j):
         pc = pair_constants(num)
         for i in prange(s.shape[1]):   # what each particle shows its neighbours, in a row
             store_view(pair_view(i, s, aux, iv, mat), views, i * VW, 1)
         for item in prange(items.shape[0]):
-            walk_chunk(items[item, 0], items[item, 1], items[item, 2], where, s, iv, nstart,
-                       nlist, views, pc, acc, scratch[item], scratch_j[item])
+            walk_chunk(items[item, 0], items[item, 1], items[item, 2], where, s, wbeg, wend,
+                       wlist, views, pc, acc, scratch[item], scratch_j[item])
 
     @njit(cache=False, error_model="numpy", boundscheck=False)
-    def walk_pairs(c, first, end_id, where, s, aux, iv, nstart, nlist, mat, pc, acc):
+    def walk_pairs(c, first, end_id, where, s, aux, iv, wbeg, wend, wlist, mat, pc, acc):
         """The chunk one pair at a time, straight from the list (compiles in a third of the
         blocks' time)."""
         r2max = pc[2]
@@ -314,12 +365,10 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
             i = where[pid]
             a = pair_view(i, s, aux, iv, mat)
             xi, yi = a[0], a[1]
-            end = nstart[i + 1]
-            k0 = first_higher(pid, i, iv, nstart, nlist)
             lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work = sums_of(acc, c, i)
             mind2 = acc[c, i, SUM_MIN_R2]
-            for k in range(k0, end):
-                j = nlist[k]
+            for k in range(wbeg[pid], wend[pid]):
+                j = wlist[k]
                 dx, dy, r2 = pair_offset(xi, yi, s, j)
                 if r2 >= r2max:
                     continue
@@ -351,14 +400,13 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
             put_sums(acc, c, i, (lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work))
             acc[c, i, SUM_MIN_R2] = mind2
 
-
     @njit(parallel=True, cache=False, error_model="numpy", boundscheck=False)
-    def pair_sums_one_at_a_time(items, where, s, aux, iv, nstart, nlist, mat, num, acc, views,
-                                scratch, scratch_j):
+    def pair_sums_one_at_a_time(items, where, s, aux, iv, wbeg, wend, wlist, mat, num, acc,
+                                views, scratch, scratch_j):
         pc = pair_constants(num)
         for item in prange(items.shape[0]):
-            walk_pairs(items[item, 0], items[item, 1], items[item, 2], where, s, aux, iv, nstart,
-                       nlist, mat, pc, acc)
+            walk_pairs(items[item, 0], items[item, 1], items[item, 2], where, s, aux, iv, wbeg,
+                       wend, wlist, mat, pc, acc)
 
     if blocks:
         return keyed(pair_sums_in_blocks, "pair_sums.blocks", options)
