@@ -302,9 +302,9 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
         neighbour's, in list order, as one pair at a time adds them."""
         a = load_view(views, i * VW, 1)
         if a[16]:
-            for m in range(nm):
+            for m in range(nm):   # all but the position, which the pair reads as dx, dy
                 o = jb[U(m)] * VW
-                for f in range(VW):
+                for f in range(2, VW):
                     buf[U(f * B + m)] = views[U(o + f)]
         else:
             for m in range(nm):
