@@ -110,6 +110,27 @@ SCRATCH_ROWS = ROW_OUT + 22
 BLOCKS_FROM_PARTICLES = 5000
 
 
+# CPUs on which the compiler (LLVM) uses 512-bit vectors by default; on Intel's AVX-512 chips it
+# prefers 256-bit ones
+WIDE_VECTOR_CPUS = ("znver4", "znver5")
+
+
+def vector_lanes(itemsize):
+    """Values of itemsize bytes in one of the compiler's vectors on this CPU (numba's target:
+    NUMBA_CPU_NAME and NUMBA_CPU_FEATURES where set, else the host's)."""
+    import llvmlite.binding as llvm
+    from numba.core import config
+    name = config.CPU_NAME or llvm.get_host_cpu_name()
+    features = config.CPU_FEATURES
+    if features is None:
+        avx2 = llvm.get_host_cpu_features().get("avx2", False)
+    else:
+        avx2 = "+avx2" in features.split(",")
+    bits = 512 if name in WIDE_VECTOR_CPUS and "-prefer-256-bit" not in (features or "") else (
+        256 if avx2 else 128)
+    return bits // (8 * itemsize)
+
+
 def empty_scratch(n_items):
     """Each chunk's block scratch: (pair views, offsets and terms [n_items, rows × BLOCK],
     neighbour indices [n_items, BLOCK]), allocated once, not every step."""
@@ -140,7 +161,7 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
     zero, four = F(0.0), F(4.0)
     B = BLOCK
     U = np.uint64   # an index known not to be negative: no wrap-around code
-    LANES = 64 // np.dtype(F).itemsize   # a 512-bit vector (two 256-bit ones, four 128-bit)
+    LANES = vector_lanes(np.dtype(F).itemsize)
 
     @njit(inline="always", cache=False)
     def store_view(v, buf, o, st):
