@@ -13,8 +13,8 @@ from ..physics.layout import (
 from . import neighbours
 from .compile_cache import keyed
 from .neighbour_lists import NeighbourLists
-from .pair_sums import (BLOCKS_FROM_PARTICLES, chunk_table, empty_scratch, empty_sums,
-                        make_pair_sums, view_width, walk_lists)
+from .chunks import chunk_table, empty_sums, walk_lists
+from .pair_sums import BLOCKS_FROM_PARTICLES, empty_scratch, make_pair_sums, view_width
 from .schedule import (
     FINISH, GATHER, REORDERED, PairSum, Primitive, all_passes, build_loop, rebuild_schedule,
     step_schedule,
@@ -152,8 +152,12 @@ class CpuEngine:
             for item in self.rebuild_steps:
                 self._run(item, state, dt, t)
             a = self.arrays
+            t0 = time.perf_counter()
             walk_lists(a["items"], a["where"], state.iv, a["nstart"], a["nlist"], a["wbeg"],
                        a["wend"], a["wlist"])
+            if self.pass_time is not None:
+                self.pass_time["walk_lists"] = (self.pass_time.get("walk_lists", 0.0)
+                                                + time.perf_counter() - t0)
             self.lists.rebuilt()
 
     def sort_by_cell(self, state, dt, t):

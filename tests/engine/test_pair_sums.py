@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from sphcut_cli.engine.cpu import CpuEngine
-from sphcut_cli.engine.pair_sums import chunk_table
+from sphcut_cli.engine.chunks import chunk_table
 from sphcut_cli.physics.build import PhysicsOptions, make_physics
 from sphcut_cli.physics.layout import CASE, DVX, DVY, FIXED_VELOCITY, FLAGS, M, MAT, PID, X, Y
 from sphcut_cli.physics.rates import THERMAL_VIEW
@@ -90,7 +90,7 @@ def test_a_pair_with_a_thermal_only_particle_reads_only_the_thermal_view(b_mecha
 
 
 def test_each_particle_walks_its_neighbours_of_higher_id_within_the_list_radius_in_id_order():
-    """The walk lists (engine.pair_sums.walk_lists) against a brute-force search: for every
+    """The walk lists (engine.chunks.walk_lists) against a brute-force search: for every
     particle, the particles of its own case with a higher id closer than 2h + skin, by id,
     stored chunk by chunk in id order. Two cases on one lattice, the particles in cell order."""
     st = batch(5)
