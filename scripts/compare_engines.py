@@ -52,12 +52,16 @@ def measure(tree, kind, rows, threads, seconds):
     env = dict(os.environ, PYTHONPATH=str(tree), SPHCUT_TREE=str(tree),
                NUMBA_NUM_THREADS=str(threads),
                NUMBA_CACHE_DIR=str(Path(tree) / ".numba_cache"))
+    sys.path.insert(0, str(HERE))
+    from sphcut_cli.bench.speed import cpu_ticks, stolen_share
+    ticks = cpu_ticks()
     r = subprocess.run([sys.executable, __file__, "--worker", kind, "--rows", str(rows),
                         "--seconds", str(seconds)], env=env, capture_output=True, text=True)
     line = [ln for ln in r.stdout.splitlines() if ln.startswith("RESULT ")]
     if r.returncode != 0 or not line:
         raise SystemExit(f"{tree} {kind} {rows}: {r.stderr[-2000:]}")
-    return json.loads(line[-1][7:])
+    # the host's load over the whole process (a virtual machine's throughput follows it)
+    return dict(json.loads(line[-1][7:]), process_cpu_stolen_share=stolen_share(ticks, cpu_ticks()))
 
 
 def main():

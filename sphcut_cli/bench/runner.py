@@ -11,7 +11,7 @@ from ..case.load import load_case
 from ..results.h5 import read_result
 from .convergence import force_convergence
 from .metrics import force_error, heat_step_error, pareto_front, plate_period_error
-from .speed import step_throughput
+from .speed import stolen_note, step_throughput
 from .suites import PAPER, SUITES
 
 CASES = Path(__file__).resolve().parents[2] / "cases"
@@ -46,7 +46,7 @@ def speed_vs_size(suite, engines, say):
             rows.append(r)
             say(f"speed {engine} rows={n}: {r['n_particles']} particles, "
                 f"{r['particle_steps_per_s']:.3g} particle-steps/s, "
-                f"{r['wall_s_per_mm']:.3g} s per mm of cut")
+                f"{r['wall_s_per_mm']:.3g} s per mm of cut" + stolen_note(r))
     by = {(r["engine"], r["rows"]): r for r in rows}
     for r in rows:
         cpu = by.get(("cpu", r["rows"]))

@@ -7,6 +7,7 @@ import pytest
 from typer.testing import CliRunner
 
 from sphcut_cli.bench.metrics import pareto_front
+from sphcut_cli.bench.speed import cpu_ticks, stolen_share
 from sphcut_cli.cli import app
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -18,6 +19,15 @@ def test_pareto_front_by_hand():
     assert pareto_front(pts) == [0, 1, 4]
 
 
+def test_the_share_of_cpu_time_stolen_by_the_host_by_hand():
+    # /proc/stat's first line: user nice system idle iowait irq softirq steal (guest ...)
+    before = cpu_ticks("cpu  100 0 50 800 0 0 0 50 0 0")
+    after = cpu_ticks("cpu  160 0 60 820 0 0 0 110 0 0")
+    assert before == (1000, 50) and after == (1150, 110)
+    assert stolen_share(before, after) == pytest.approx(60 / 150)
+    assert cpu_ticks("intr 1 2 3") is None and stolen_share(None, after) is None
+
+
 def test_tiny_bench_writes_json_and_charts(tmp_path):
     r = CliRunner().invoke(app, ["bench", "--suite", "tiny", "--out", str(tmp_path),
                                  "--no-peer"])
@@ -27,6 +37,7 @@ def test_tiny_bench_writes_json_and_charts(tmp_path):
     (speed,) = body["speed"]
     assert speed["n_particles"] == 13 * (round(2.0 / 0.025) + 1)    # the lattice, by hand
     assert speed["particle_steps_per_s"] > 0 and speed["wall_s_per_mm"] > 0
+    assert speed["cpu_stolen_share"] is None or 0.0 <= speed["cpu_stolen_share"] <= 1.0
     acc = {a["label"]: a for a in body["accuracy"]}
     assert all(a["status"] == "complete" for a in acc.values())
     assert 0.0 < acc["plate n=6"]["error"] < 0.5          # coarse plate: softer, same order
