@@ -15,6 +15,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from .speed import cpu_ticks, stolen_share
+
 CASES = Path(__file__).resolve().parents[2] / "cases"
 PYSPH_DT = 1e-8   # the example's fixed time step [s]
 STEPS = {"tiny": 30, "quick": 600, "full": 2000}
@@ -67,6 +69,7 @@ def compare_rings(suite, say=print):
                             "that has it; docs/performance.md)")
     steps, repeats = STEPS[suite], REPEATS[suite]
     ours, theirs = [], []
+    ticks = cpu_ticks()
     with tempfile.TemporaryDirectory() as tmp:
         _pysph_once(exe, 2, tmp)             # compile PySPH's generated code before timing
         for k in range(repeats):             # alternate, so drifting machine load hits both
@@ -80,4 +83,5 @@ def compare_rings(suite, say=print):
     return dict(case="rings dx = 0.5 mm (Gray 2001)", sphcut_particles=n, pysph_particles=n_p,
                 steps=steps, repeats=repeats, sphcut_particle_steps_per_s=ours,
                 pysph_particle_steps_per_s=theirs, ratio=a / b,
-                ratio_per_force_evaluation=a / (2 * b), pysph_python=exe)
+                ratio_per_force_evaluation=a / (2 * b), pysph_python=exe,
+                cpu_stolen_share=stolen_share(ticks, cpu_ticks()))
