@@ -143,8 +143,9 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
                                                    "every N-th grid point from the K-th."),
           batch: int = typer.Option(0, "--batch", min=0,
                                     help="Grid points advanced together in one engine state "
-                                         "(0: all of this shard's that fit in half the "
-                                         "memory)."),
+                                         "(0: on a GPU all of this shard's that fit in its "
+                                         "memory; on the CPU up to 24 000 particles a batch, "
+                                         "a point or more for every two threads)."),
           retry_failed: bool = typer.Option(False, "--retry-failed",
                                             help="Run again the points whose result failed."),
           checkpoint_every: float = typer.Option(300.0, "--checkpoint-every", min=0,

@@ -137,14 +137,37 @@ def runs_on_gpu(case):
     return case.numerics.engine == "cuda" or (case.numerics.engine == "auto" and gpu_available())
 
 
-def batch_size(case, n_todo, device_free_bytes=None):
+# On the CPU the points of a batch share one state, and beyond some 20 k particles its step
+# waits on memory: two 41-row points (29 k particles) step 1.15x slower per particle than one,
+# twenty-five 17-row points (48 k) 1.1-1.25x slower than ten (19 k), while a lone 17-row point
+# (1.9 k) is slower than nine (docs/performance.md). The CPU batches points up to this many
+# particles, and at least enough to give every thread a chunk of the pair loop.
+CPU_BATCH_PARTICLES = 24_000
+
+
+def cpu_batch_limit(case, threads=None):
+    """Points per batch on the CPU: as many as fit in CPU_BATCH_PARTICLES, and no fewer than
+    the pair loop needs to give each of `threads` (numba's, where None) a chunk."""
+    from .engine.chunks import CHUNKS
+    if threads is None:
+        import numba
+        threads = numba.get_num_threads()
+    return max(-(-threads // CHUNKS), int(CPU_BATCH_PARTICLES // case.particles()), 1)
+
+
+def batch_size(case, n_todo, device_free_bytes=None, threads=None):
     """(points per batch, a line saying why the sweep is split, or None): all of n_todo where
     they fit in half the host's memory and, on a GPU (device_free_bytes given), in the device's
-    free memory; fewer, and the line, where they do not."""
+    free memory, or on the CPU in cpu_batch_limit; fewer, and the line, where they do not."""
     from .engine.memory import DEVICE_SHARE, batch_device_bytes, points_that_fit
     size = min(n_todo, memory_batch_limit(case))
     if device_free_bytes is None:
-        return size, None
+        fit = cpu_batch_limit(case, threads)
+        if fit >= size:
+            return size, None
+        return fit, (f"sweep: {n_todo} points on the CPU, in {-(-n_todo // fit)} batches of up to "
+                     f"{fit} (a batch's step waits on memory beyond {CPU_BATCH_PARTICLES} "
+                     f"particles)")
     from .scenes import build_scene
     one = build_scene(case, [(case.friction.mu0, case.friction.q)]).state()
     n_cells = one.grid.cells_per_case
@@ -195,7 +218,8 @@ def run_sweep(case, out_dir, shard=None, batch=0, retry_failed=False, progress=N
               device_free_bytes=None):
     """Run the points of this shard not yet done, `batch` at a time (0: all in one batch, or as
     many as fit in half the machine's memory and, on a GPU, in the device's free memory:
-    device_free_bytes, read from the device when None; say(line) hears why a sweep is split),
+    device_free_bytes, read from the device when None; on the CPU, batch_size's cpu_batch_limit;
+    say(line) hears why a sweep is split),
     checkpointing each batch every checkpoint_every_s of wall time (None: never).
     Returns (CaseResults of the points run now, {index: status} of those skipped, {index: who}
     of those another process was running)."""

@@ -38,7 +38,9 @@ def stolen_share(before, after):
 def stolen_note(row):
     """', 40 % of the CPU time stolen by the host' where a measurement lost more than 5 %."""
     share = row.get("cpu_stolen_share")
-    return f", {100 * share:.0f} % of the CPU time stolen by the host" if share and share > 0.05 else ""
+    if not share or share <= 0.05:
+        return ""
+    return f", {100 * share:.0f} % of the CPU time stolen by the host"
 
 
 def _sync(engine):

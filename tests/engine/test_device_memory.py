@@ -12,7 +12,7 @@ from sphcut_cli.engine import cuda
 from sphcut_cli.engine.memory import DEVICE_SHARE, batch_device_bytes
 from sphcut_cli.engine.neighbour_lists import neighbour_capacity
 from sphcut_cli.scenes import build_scene
-from sphcut_cli.sweep import SweepError, batch_size, run_sweep
+from sphcut_cli.sweep import SweepError, batch_size, cpu_batch_limit, run_sweep
 from tests.conftest import CASES
 
 QUICK = CASES / "ti6al4v-quick.toml"
@@ -44,9 +44,24 @@ def test_a_sweep_that_does_not_fit_the_device_is_split_and_says_so():
     assert size == 10
     assert why.startswith("sweep: 25 points need") and "3 batches of up to 10" in why
     assert batch_size(case, 25, 100 * free) == (25, None)
-    assert batch_size(case, 25, None)[1] is None           # the CPU: the host's memory alone
+    # the CPU: 24 000 particles a batch, by hand 17 × (0.7 / 0.01875 + 1) × 1.6 ≈ 1 043 a point
+    # (the workpiece and the thermal tool) → 23 points, and 12 with nothing to fit
+    assert batch_size(case, 12, None, threads=1) == (12, None)
+    size, why = batch_size(case, 25, None, threads=1)
+    assert size == 23 and "2 batches of up to 23" in why
     with pytest.raises(SweepError, match="particles_over_height: one grid point needs"):
         batch_size(case, 25, 0.5 * per_point)
+
+
+def test_the_cpu_batches_points_up_to_a_state_that_does_not_wait_on_memory():
+    """The paper's case, 41 rows: one point (~17.5 k particles, by hand 41 × (2.0 / 0.0075 + 1)
+    × 1.6) a batch on 2 threads; on 8, four points, a chunk of the pair loop for each thread
+    (two chunks a point)."""
+    case = load_case(CASES / "ti6al4v.toml", [])
+    assert case.particles() == pytest.approx(41 * (2.0 / 0.0075 + 1) * 1.6)
+    assert cpu_batch_limit(case, threads=2) == 1
+    assert cpu_batch_limit(case, threads=8) == 4
+    assert batch_size(case, 25, None, threads=2)[0] == 1
 
 
 class FailingDevice:
