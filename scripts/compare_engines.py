@@ -52,7 +52,8 @@ def measure(tree, kind, rows, threads, seconds):
     env = dict(os.environ, PYTHONPATH=str(tree), SPHCUT_TREE=str(tree),
                NUMBA_NUM_THREADS=str(threads),
                NUMBA_CACHE_DIR=str(Path(tree) / ".numba_cache"))
-    sys.path.insert(0, str(HERE))
+    if str(HERE) not in sys.path:   # this checkout's bench helpers, whatever the worker's
+        sys.path.insert(0, str(HERE))
     from sphcut_cli.bench.speed import cpu_ticks, stolen_share
     ticks = cpu_ticks()
     r = subprocess.run([sys.executable, __file__, "--worker", kind, "--rows", str(rows),

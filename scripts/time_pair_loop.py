@@ -55,12 +55,7 @@ def main():
 
     def timed(items):
         call[0] = np.array(items, dtype=np.int64).reshape(-1, 3)
-        ts = []
-        for _ in range(args.calls):
-            acc[:] = 0.0   # the sums grow from call to call otherwise (their values unused)
-            t0 = time.perf_counter()
-            eng.pair_sums(*call)
-            ts.append(time.perf_counter() - t0)
+        ts = call_times(eng.pair_sums, call, acc, args.calls)
         return 1e6 * np.min(ts), 1e6 * np.median(ts)
 
     items = eng.arrays["items"].copy()
@@ -75,6 +70,18 @@ def main():
             fastest, _ = timed([(0, int(ids.min()), int(ids.max()) + 1)])
             print(f"  {name}: {on.sum()} particles, {fastest:.0f} µs "
                   f"({1e3 * fastest / on.sum():.0f} ns each; one chunk, one layer)")
+
+
+def call_times(loop, call, acc, calls):
+    """Seconds of each of `calls` calls of the pair loop, the sums zeroed before each (they
+    would grow from call to call otherwise)."""
+    ts = []
+    for _ in range(calls):
+        acc[:] = 0.0
+        t0 = time.perf_counter()
+        loop(*call)
+        ts.append(time.perf_counter() - t0)
+    return ts
 
 
 def against(args, eng, st, scene, items):
@@ -92,11 +99,7 @@ def against(args, eng, st, scene, items):
             names = list(inspect.signature(loop.py_func).parameters)
             call = eng._args(st, names, scene.dt, 0.0)
             call[0] = items
-            for _ in range(args.calls):
-                acc[:] = 0.0
-                t0 = time.perf_counter()
-                loop(*call)
-                best[name] = min(best[name], time.perf_counter() - t0)
+            best[name] = min(best[name], min(call_times(loop, call, acc, args.calls)))
             sums[name] = acc.copy()
     print(f"pair loop, fastest of {4 * args.calls}: this {1e6 * best['this']:.0f} µs, "
           f"{args.against} {1e6 * best['other']:.0f} µs "

@@ -152,7 +152,7 @@ def cpu_batch_limit(case, threads=None):
     if threads is None:
         import numba
         threads = numba.get_num_threads()
-    return max(-(-threads // CHUNKS), int(CPU_BATCH_PARTICLES // case.particles()), 1)
+    return max(-(-threads // CHUNKS), int(CPU_BATCH_PARTICLES // case.particles()))
 
 
 def batch_size(case, n_todo, device_free_bytes=None, threads=None):

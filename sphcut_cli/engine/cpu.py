@@ -125,9 +125,13 @@ class CpuEngine:
             getattr(self, item.name)(state, dt, t)
         else:
             self.loops[item.name](*self._args(state, item.args, dt, t))
-        if t0 is not None and item.name != "rebuild":   # its parts are timed on their own
-            self.pass_time[item.name] = (self.pass_time.get(item.name, 0.0)
-                                         + time.perf_counter() - t0)
+        if item.name != "rebuild":   # its parts are timed on their own
+            self._add_time(item.name, t0)
+
+    def _add_time(self, name, t0):
+        """Add the time since t0 to pass `name` where profiling (t0 is None otherwise)."""
+        if t0 is not None:
+            self.pass_time[name] = self.pass_time.get(name, 0.0) + time.perf_counter() - t0
 
     def pair_loop(self, state, dt, t):
         """Each pair once, into the sums acc (engine.pair_sums); rates_finish_i takes them."""
@@ -152,12 +156,10 @@ class CpuEngine:
             for item in self.rebuild_steps:
                 self._run(item, state, dt, t)
             a = self.arrays
-            t0 = time.perf_counter()
+            t0 = time.perf_counter() if self.pass_time is not None else None
             walk_lists(a["items"], a["where"], state.iv, a["nstart"], a["nlist"], a["wbeg"],
                        a["wend"], a["wlist"])
-            if self.pass_time is not None:
-                self.pass_time["walk_lists"] = (self.pass_time.get("walk_lists", 0.0)
-                                                + time.perf_counter() - t0)
+            self._add_time("walk_lists", t0)
             self.lists.rebuilt()
 
     def sort_by_cell(self, state, dt, t):
