@@ -12,9 +12,13 @@ second instead of compiling it (some 25 s for a cut's loops, 30 s more with the 
 An entry that cannot be read or written is compiled, with a warning: the cache never fails a run.
 Where: $SPHCUT_CACHE_DIR, else numba's $NUMBA_CACHE_DIR, else ~/.cache/sphcut;
 SPHCUT_CACHE_DIR=off compiles every process, as numba does without a cache.
+
+A loop loaded from the disk must not call code compiled in this process (process_unique_ids).
 """
 import hashlib
+import itertools
 import os
+import secrets
 import sys
 import warnings
 from functools import lru_cache
@@ -28,6 +32,23 @@ from numba.core.caching import (
 )
 
 PACKAGE = Path(__file__).resolve().parents[1]
+
+
+def process_unique_ids():
+    """Start numba's count of compiled functions at a random point in each process.
+
+    A function's symbol is its qualified name, its argument types and that count (from 1 in
+    every process), and the helpers a loop calls (the pair walk, a parallel loop's body) are
+    linked as one-definition symbols: where a loop loaded from the cache, compiled by another
+    process, holds a helper whose name a helper compiled here already has (another physics
+    build's, same qualified name, same count), its calls go to the helper compiled here, with
+    no error (numba issue #10486). Counts drawn from a 62-bit range do not meet.
+    """
+    from numba.core.bytecode import FunctionIdentity
+    FunctionIdentity._unique_ids = itertools.count(1 + secrets.randbits(62))
+
+
+process_unique_ids()   # at import: sphcut_cli imports this module first
 
 
 def source_digest(root=PACKAGE):

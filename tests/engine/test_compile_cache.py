@@ -3,12 +3,15 @@ needs instead of compiling it and computes the same numbers bit for bit as a pro
 compiled them, and one that finds the entries damaged compiles them again; any change to the
 package's source, the physics build or the loop's name gives another key."""
 import json
+import math
 import os
 import subprocess
 import sys
 
 from sphcut_cli.engine.compile_cache import cache_dir, entry_key, source_digest
 from sphcut_cli.physics.build import PhysicsOptions
+from tests import naive
+from tests.engine.test_artificial_stress import S1
 from tests.conftest import ROOT
 
 # a heat-only cloud stepped a few times: the schedule's generated loops, the pair loop's
@@ -34,12 +37,42 @@ print(json.dumps(dict(T=[float(t) for t in st.s[T]], T0=[float(t) for t in T0],
 """
 
 
-def steps_in_a_new_process(where):
+# the tension block of test_artificial_stress, its rates on each build named (a build with
+# mechanics or one of heat alone: the same loops and pair walk, other code); first a small
+# function ("pad": one more), whose symbol name every process would give alike if it counted
+# from 1
+BUILDS = """
+import json, sys
+from numba import njit
+from sphcut_cli.physics.build import PhysicsOptions
+from sphcut_cli.physics.layout import DVX
+from tests.engine.test_artificial_stress import tension_block
+from tests.engine.test_cpu_vs_naive import cpu_rates
+first = njit(lambda x: x + 1.0)
+first(1.0)
+out = dict(name=next(iter(first.overloads.values())).fndesc.mangled_name)
+for build in sys.argv[1:]:
+    if build == "pad":
+        njit(lambda x: x + 2.0)(1.0)
+        continue
+    st = cpu_rates(tension_block(0.0), PhysicsOptions(
+        mechanics=build == "mechanics", conduction=False, plasticity=False,
+        artificial_stress=True, gradient_correction=False))
+    out[build] = [float(a) for a in st.d[DVX]]
+print(json.dumps(out))
+"""
+
+
+def in_a_new_process(script, where, *args):
     env = dict(os.environ, SPHCUT_CACHE_DIR=str(where), NUMBA_NUM_THREADS="1")
-    r = subprocess.run([sys.executable, "-c", STEPS], cwd=ROOT, env=env, capture_output=True,
-                       text=True, timeout=600)
+    r = subprocess.run([sys.executable, "-c", script, *args], cwd=ROOT, env=env,
+                       capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr[-2000:]
     return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def steps_in_a_new_process(where):
+    return in_a_new_process(STEPS, where)
 
 
 def test_a_second_process_loads_the_loops_and_computes_the_same_numbers(tmp_path):
@@ -58,6 +91,25 @@ def test_a_second_process_loads_the_loops_and_computes_the_same_numbers(tmp_path
     # conduction ran, and conserved the heat (equal masses and heat capacities: Σ T)
     assert max(abs(a - b) for a, b in zip(first["T"], first["T0"])) > 1e-3
     assert abs(sum(first["T"]) - sum(first["T0"])) < 1e-10 * sum(first["T0"])
+
+
+def test_a_loop_loaded_from_the_cache_runs_its_own_code_beside_another_builds(tmp_path):
+    # one process compiles the mechanical build; a second compiles the heat-only build first,
+    # whose pair walk has the same qualified name and types, then loads the mechanical one: its
+    # walk must not call the heat-only walk (which sums no forces). Counting from 1, the pad
+    # gives the heat-only walk the count the mechanical one had in the first process, and so
+    # its very name.
+    first = in_a_new_process(BUILDS, tmp_path, "mechanics")
+    second = in_a_new_process(BUILDS, tmp_path, "pad", "heat", "mechanics")
+    assert first["name"] != second["name"]   # numba would count from 1 in both
+    assert max(map(abs, second["heat"])) == 0.0
+    assert second["mechanics"] == first["mechanics"]
+    # dv/dt = (S1/ρ) Σ_lattice i² (−W'/r) [dx units] at every particle inside the block: the
+    # stress's gradient on the kernel gradient, by hand
+    lattice = sum(i * i * -naive.kernel(math.hypot(i, j), 1.3)[1] / math.hypot(i, j)
+                  for i in range(-3, 4) for j in range(-3, 4) if (i, j) != (0, 0))
+    inside = [a for a in first["mechanics"] if abs(a - S1 / 1000.0 * lattice) < 1e-9 * S1 / 1000.0]
+    assert len(inside) >= 144   # the 12 × 12 inner particles of test_artificial_stress
 
 
 def test_any_change_of_source_build_or_name_gives_another_key(tmp_path):
