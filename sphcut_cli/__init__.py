@@ -1,7 +1,9 @@
 """sphcut: SPH simulation of orthogonal cutting and identification of μ(T) friction constants."""
 
+from .engine.compile_cache import process_unique_ids
+
 # before anything of sphcut compiles: numba's function ids drawn per process, so that code loaded
-# from a cache never links against code compiled here (engine.compile_cache.process_unique_ids)
-from .engine import compile_cache as _compile_cache  # noqa: F401
+# from a cache never links against code compiled here
+process_unique_ids()
 
 __version__ = "0.1.0"

@@ -42,13 +42,10 @@ def process_unique_ids():
     linked as one-definition symbols: where a loop loaded from the cache, compiled by another
     process, holds a helper whose name a helper compiled here already has (another physics
     build's, same qualified name, same count), its calls go to the helper compiled here, with
-    no error (numba issue #10486). Counts drawn from a 62-bit range do not meet.
+    no error (github.com/numba/numba/issues/10486). Counts drawn from a 62-bit range do not meet.
     """
     from numba.core.bytecode import FunctionIdentity
     FunctionIdentity._unique_ids = itertools.count(1 + secrets.randbits(62))
-
-
-process_unique_ids()   # at import: sphcut_cli imports this module first
 
 
 def source_digest(root=PACKAGE):
