@@ -20,6 +20,8 @@ Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]
 Fraction = Annotated[float, Field(ge=0, le=1)]
 
+TOOL_EXTENT_OVER_HEIGHT = 1.5   # the thermal tool's default extent, × the workpiece's height
+
 
 class JohnsonCook(Section):
     A_MPa: Positive
@@ -70,6 +72,9 @@ class Tool(Section):
     clearance_angle_deg: Annotated[float, Field(ge=0, lt=45)]
     edge_radius_mm: NonNegative
     thermal: bool = False
+    # the thermal tool's particles fill this far back and up from its edge; unset:
+    # TOOL_EXTENT_OVER_HEIGHT × workpiece.height_mm
+    thermal_extent_mm: Optional[Positive] = None
     density_kg_m3: Positive = 15250.0
     conductivity_W_per_mK: NonNegative = 88.0
     specific_heat_J_per_kgK: Positive = 292.0
@@ -350,4 +355,10 @@ class CutCase(CaseBase):
         wp = self.workpiece
         dx = wp.height_mm / (wp.particles_over_height - 1)
         n = wp.particles_over_height * (wp.length_mm / dx + 1)
-        return n * (1 + 0.6 * self.tool.thermal)
+        extent = self.thermal_tool_extent_mm() / (TOOL_EXTENT_OVER_HEIGHT * wp.height_mm)
+        return n * (1 + 0.6 * self.tool.thermal * extent ** 2)
+
+    def thermal_tool_extent_mm(self):
+        """How far back and up from the edge the thermal tool's particles reach."""
+        extent = self.tool.thermal_extent_mm
+        return TOOL_EXTENT_OVER_HEIGHT * self.workpiece.height_mm if extent is None else extent

@@ -22,7 +22,6 @@ from .common import (
 )
 from .time_step import mechanical_time_step, thermal_time_step
 
-TOOL_SIZE_OVER_HEIGHT = 1.5   # thermal tool particles fill this × l_y back and up from the edge
 WORKPIECE, TOOL = 0, 1        # material and body indices
 
 
@@ -100,7 +99,7 @@ def build(case, points=None):
     band = np.linspace(y_low, height, 2001) - tip_y
     tip_x = -dx - float(front_x(shape, band).max())     # foremost point one spacing clear
     travel = l_cut + dx
-    size = TOOL_SIZE_OVER_HEIGHT * height
+    size = case.thermal_tool_extent_mm() * 1e-3
     if tl.thermal:
         gap_fn = make_scalar_physics("float64").tool_gap
         tx, ty, far = tool_particles(shape, gap_fn, lowest_point_offset(shape), dx, size)

@@ -1,6 +1,8 @@
 """Orthogonal cutting of Ti6Al4V (cases/ti6al4v-quick.toml): forces in the band that
 docs/validation.md gives for these conditions, energy bookkeeping (conservation laws), each
 thermal model, and where on the tool the force comes from."""
+import math
+
 import numpy as np
 import pytest
 
@@ -216,3 +218,18 @@ def test_a_cut_stopped_when_steady_reports_the_full_cuts_forces(quick, tmp_path)
     assert res2.n_steps == output_steps(scene.n_steps, case.output.history_rows)[k - 1]
     np.testing.assert_array_equal(h2["Fc"], np.asarray(h["Fc"])[:k])
     assert res2.forces["Fc"] == pytest.approx(short["Fc"], rel=1e-12)
+
+
+@pytest.mark.parametrize("extent_mm", [None, 0.1])
+def test_the_thermal_tool_reaches_its_extent_back_and_up_from_the_edge(extent_mm):
+    # the tool's lattice: columns whole spacings back from half a spacing behind its front,
+    # ceil(extent/dx) of them; rows from half a spacing above its lowest point up to the
+    # extent, the lowest of them (on the edge's surface, dx/2 from it) in or out
+    case = load_case(QUICK, [] if extent_mm is None else [f"tool.thermal_extent_mm={extent_mm}"])
+    scene = build_scene(case)
+    state = scene.state()
+    tool = state.iv[MAT] == 1
+    extent = (1.5 * case.workpiece.height_mm if extent_mm is None else extent_mm) * 1e-3
+    columns, rows = math.ceil(extent / scene.dx), math.ceil(extent / scene.dx - 0.5)
+    assert np.ptp(state.s[X, tool]) == pytest.approx((columns - 1) * scene.dx, rel=1e-9)
+    assert (rows - 2) * scene.dx - 1e-12 <= np.ptp(state.s[Y, tool]) <= (rows - 1) * scene.dx + 1e-12
