@@ -355,8 +355,9 @@ class CutCase(CaseBase):
         wp = self.workpiece
         dx = wp.height_mm / (wp.particles_over_height - 1)
         n = wp.particles_over_height * (wp.length_mm / dx + 1)
-        extent = self.thermal_tool_extent_mm() / (TOOL_EXTENT_OVER_HEIGHT * wp.height_mm)
-        return n * (1 + 0.6 * self.tool.thermal * extent ** 2)
+        # the tool's lattice fills a square of its extent: 0.6 n at the default extent
+        tool_scale = self.thermal_tool_extent_mm() / (TOOL_EXTENT_OVER_HEIGHT * wp.height_mm)
+        return n * (1 + 0.6 * self.tool.thermal * tool_scale ** 2)
 
     def thermal_tool_extent_mm(self):
         """How far back and up from the edge the thermal tool's particles reach."""

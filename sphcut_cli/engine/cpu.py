@@ -125,7 +125,7 @@ class CpuEngine:
             getattr(self, item.name)(state, dt, t)
         else:
             self.loops[item.name](*self._args(state, item.args, dt, t))
-        if item.name != "rebuild":   # its parts are timed on their own
+        if t0 is not None and item.name != "rebuild":   # its parts are timed on their own
             self._add_time(item.name, t0)
 
     def _add_time(self, name, t0):
