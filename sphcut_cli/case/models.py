@@ -65,6 +65,9 @@ class Workpiece(Section):
     height_mm: Positive
     particles_over_height: Annotated[int, Field(ge=2)]
     material: WorkpieceMaterial
+    # the workpiece moves up to this far ahead of the tool's tip; beyond, it rests, as its fixed
+    # end does, until the tool comes within it; unset: all of it moves
+    moving_ahead_mm: Optional[Positive] = None
 
 
 class Tool(Section):
@@ -304,6 +307,10 @@ class CutCase(CaseBase):
             raise ValueError(f"cut.length_mm: must leave twice the height uncut before the fixed "
                              f"far end (≤ {wp.length_mm - 2 * wp.height_mm:g}), got "
                              f"{cut.length_mm}")
+        if wp.moving_ahead_mm is not None and wp.moving_ahead_mm < 2 * wp.height_mm * (1 - 1e-9):
+            raise ValueError(f"workpiece.moving_ahead_mm: must be at least twice the height, "
+                             f"as much as the cut must leave before the fixed end "
+                             f"(≥ {2 * wp.height_mm:g}), got {wp.moving_ahead_mm}")
         dx = wp.height_mm / (wp.particles_over_height - 1)
         across = cut.depth_mm / dx
         if across < 4 - 1e-9:

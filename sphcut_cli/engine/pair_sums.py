@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..physics.build import PhysicsOptions, make_physics
-from ..physics.layout import SUM_MIN_R2, X, Y
+from ..physics.layout import FLAGS, RESTING, SUM_MIN_R2, X, Y
 from ..physics.rates import THERMAL_VIEW
 from .compile_cache import keyed
 
@@ -261,22 +261,26 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
     # the chunk's walk is its own function: the parallel loop's array analysis would take the
     # pair terms' tuples for shapes
     @njit(cache=False, error_model="numpy", boundscheck=False)
-    def walk_chunk(c, first, end_id, where, s, wbeg, wend, wlist, views, pc, acc, buf, jb):
+    def walk_chunk(c, first, end_id, where, s, iv, wbeg, wend, wlist, views, pc, acc, buf, jb):
         # a particle's list entries of higher id are gathered B at a time without a branch on
         # the distance (half of them lie beyond 2h, in no predictable order): every entry is
-        # written at the block's end, which moves on only for those within 2h
+        # written at the block's end, which moves on only for those within 2h; a pair of two
+        # particles kept at rest is left out (neither takes rates)
         r2max = pc[2]
         for pid in range(first, end_id):
             i = where[pid]
             xi, yi = s[X, i], s[Y, i]
             k, end = wbeg[pid], wend[pid]
             mind2 = acc[c, i, SUM_MIN_R2]
+            resting = (iv[FLAGS, i] & RESTING) != 0
             nm = 0
             while k < end:
                 while k < end and nm < B:
                     j = wlist[U(k)]
                     dx, dy, r2 = pair_offset(xi, yi, s, U(j))
                     inside = r2 < r2max
+                    if resting:
+                        inside = inside and (iv[FLAGS, U(j)] & RESTING) == 0
                     mind2 = min(mind2, r2 if inside else mind2)
                     jb[U(nm)] = j
                     buf[U(ROW_DX * B + nm)] = dx
@@ -298,7 +302,7 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
         for i in prange(s.shape[1]):   # what each particle shows its neighbours, in a row
             store_view(pair_view(i, s, aux, iv, mat), views, i * VW, 1)
         for item in prange(items.shape[0]):
-            walk_chunk(items[item, 0], items[item, 1], items[item, 2], where, s, wbeg, wend,
+            walk_chunk(items[item, 0], items[item, 1], items[item, 2], where, s, iv, wbeg, wend,
                        wlist, views, pc, acc, scratch[item], scratch_j[item])
 
     @njit(cache=False, error_model="numpy", boundscheck=False)
@@ -312,10 +316,11 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
             xi, yi = a[0], a[1]
             lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work = sums_of(acc, c, i)
             mind2 = acc[c, i, SUM_MIN_R2]
+            resting = (iv[FLAGS, i] & RESTING) != 0
             for k in range(wbeg[pid], wend[pid]):
                 j = wlist[k]
                 dx, dy, r2 = pair_offset(xi, yi, s, j)
-                if r2 >= r2max:
+                if r2 >= r2max or (resting and (iv[FLAGS, j] & RESTING) != 0):
                     continue
                 mind2 = min(mind2, r2)
                 to_i, to_j = pair_increments(a, pair_view(j, s, aux, iv, mat), dx, dy, r2, pc)

@@ -10,7 +10,7 @@ from numba import njit
 
 from .layout import (
     CASE, DEPTH, FIXED_TEMPERATURE, FLAGS, FNX, FNY, FTX, FTY, IMPX, IMPY, M, MAT, MAT_CP,
-    MAT_MECHANICAL, MAT_TM, MAT_TR, QHELD, QTOOL, T, VX, VY, WCON, WFR, X, Y,
+    MAT_MECHANICAL, MAT_TM, MAT_TR, QHELD, QTOOL, RESTING, T, VX, VY, WCON, WFR, X, Y,
 )
 from .records import LAW_COULOMB
 
@@ -34,6 +34,11 @@ def make_contact_i(ph):
             return
         tl = tool[0]
         speed = tl.speed
+        if iv[FLAGS, i] & RESTING:
+            # it moves from the step the tool's tip comes within moving_ahead of it, from rest
+            if s[X, i] - (tl.tip_x0 + speed * t) < tl.moving_ahead:
+                iv[FLAGS, i] &= ~RESTING
+            return
         # the work the force of the step just taken took from the tool's motion, at the mean
         # velocity over the step (what the kinetic energy's change sees)
         fx, fy = cont[FNX, i] + cont[FTX, i], cont[FNY, i] + cont[FTY, i]

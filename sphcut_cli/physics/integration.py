@@ -10,7 +10,7 @@ from .layout import (
     C, EPS, EPSDOT, FIXED_TEMPERATURE, FLAGS, M, MAT, MAT_A, MAT_B, MAT_C, MAT_CHI, MAT_CP,
     MAT_EPS0, MAT_G, MAT_K, MAT_MJC, MAT_NJC, MAT_PLASTIC, MAT_RHO0, MAT_TM, MAT_TR,
     N_INTEGRATED, TXX, TXY, TYY, VOL, P, RETURN_MAPPING_FAILED, RHO, RXX, RXY, RYY,
-    QHELD, STATUS, SXX, SXY, SYY, SZZ, T, WPL, WAS, WRET, WVISC, DWAS, DWVISC,
+    QHELD, RESTING, STATUS, SXX, SXY, SYY, SZZ, T, WPL, WAS, WRET, WVISC, DWAS, DWVISC,
 )
 
 
@@ -29,13 +29,15 @@ def make_update_i(ph, options):
         """method.md §1: midpoint predictor y½ = yⁿ + ½dt ẏ, then p (linear EOS), c and artificial stress R at y½.
 
         s: state, s0: saved yⁿ, d: last rates, aux: out (p, c, R, and the pair terms V = m/ρ,
-        (S − p I)/ρ²) [SI]; dt [s].
+        (S − p I)/ρ²) [SI]; dt [s]. A particle kept at rest (layout.RESTING) is not advanced; its
+        pair terms are what its neighbours read.
         """
-        for f in range(N_INTEGRATED):
-            s0[f, i] = s[f, i]
-            s[f, i] += half * dt * d[f, i]
-        if iv[FLAGS, i] & FIXED_TEMPERATURE:
-            s[T, i] = s0[T, i]
+        if not iv[FLAGS, i] & RESTING:
+            for f in range(N_INTEGRATED):
+                s0[f, i] = s[f, i]
+                s[f, i] += half * dt * d[f, i]
+            if iv[FLAGS, i] & FIXED_TEMPERATURE:
+                s[T, i] = s0[T, i]
         m = iv[MAT, i]
         rho = s[RHO, i]
         p = pressure(rho, mat[m, MAT_RHO0], mat[m, MAT_K])
@@ -61,8 +63,11 @@ def make_update_i(ph, options):
 
         s: state (out), s0: saved yⁿ, d: rates at y½ [SI]; dt [s]. A return that does not converge
         sets RETURN_MAPPING_FAILED in iv[STATUS, i] (reported by the health check). A held
-        (fixed-temperature) particle keeps its T and books the heat it took in s[QHELD].
+        (fixed-temperature) particle keeps its T and books the heat it took in s[QHELD]. A
+        particle kept at rest (layout.RESTING) is left as it is.
         """
+        if iv[FLAGS, i] & RESTING:
+            return
         for f in range(N_INTEGRATED):
             s[f, i] = s0[f, i] + dt * d[f, i]
         s[WVISC, i] += dt * d[DWVISC, i]

@@ -63,6 +63,9 @@ MIRROR_ODD = 8  # a ghost beyond a fixed-temperature face: T = 2 T_s − T_mirro
 # a free particle flagged IMAGE_PARTNER whose MIRROR is the ghost
 IMAGE_GHOST = 16
 IMAGE_PARTNER = 32
+# a workpiece particle kept at rest, as the fixed end is, while it lies further ahead of the
+# tool's tip than the tool record's moving_ahead; it moves for good once the tool comes within it
+RESTING = 64
 
 # the tool, each case's friction law and the numerical constants are named records
 # (physics.records)

@@ -16,7 +16,7 @@ from .layout import (
     CXA, CXB, CXC, CXX, CXY, CYA, CYB, CYC, CYX, CYY, DRHO, DSXX, DSXY, DSYY, DSZZ, DT,
     DVX, DVY, DWAS, DWVISC, DX, DY,
     FIXED_VELOCITY, FLAGS, FNX, FNY, FTX, FTY, GAX, GAY, IMAGE_GHOST, M, MAT, MAT_COND,
-    MAT_CP, MAT_G, MAT_MECHANICAL, MINDIST, N_SUMS, RHO,
+    MAT_CP, MAT_G, MAT_MECHANICAL, MINDIST, N_RATES, N_SUMS, RESTING, RHO,
     RXX, RXY, RYY, C, SUM_MIN_R2, SXX, SXY, SYY, SZZ, T, TCOND, TXX, TXY, TYY, VOL, VX, VY, X, Y,
 )
 
@@ -172,9 +172,15 @@ def make_rates_i(ph, options):
                         s, aux, cont, iv, mat, d):
         """Eqs. (13)–(16) of particle i from its pair sums (pair_increments): dρ/dt, dv/dt with
         the contact force, dr/dt (XSPH), dS/dt (Jaumann), dT/dt, and its half of its pairs'
-        viscous dissipation and artificial-stress power, −½ m_i Σ_j a_ij·(v_j − v_i) [SI]."""
-        aux[MINDIST, i] = math.sqrt(mind2)
+        viscous dissipation and artificial-stress power, −½ m_i Σ_j a_ij·(v_j − v_i) [SI]. A
+        particle kept at rest (layout.RESTING) has no rates, and no neighbour distance taken."""
         flags = iv[FLAGS, i]
+        if flags & RESTING:
+            aux[MINDIST, i] = math.sqrt(big)
+            for f in range(N_RATES):
+                d[f, i] = zero
+            return
+        aux[MINDIST, i] = math.sqrt(mind2)
         if flags & IMAGE_GHOST:   # its partner takes this over (ghosts.image_reaction_i)
             aux[GAX, i] = ax
             aux[GAY, i] = ay
@@ -222,7 +228,9 @@ def make_rates_i(ph, options):
         xi, yi = a[0], a[1]
         lxx = lxy = lyx = lyy = ax = ay = xsx = xsy = heat = visc = work_as = zero
         mind2 = big
-        for k in range(nstart[i], nstart[i + 1]):
+        # a particle kept at rest needs no sums (rates_from_sums gives it none)
+        end = nstart[i] if iv[FLAGS, i] & RESTING else nstart[i + 1]
+        for k in range(nstart[i], end):
             j = nlist[k]
             dx, dy, r2 = pair_offset(xi, yi, s, j)
             if r2 >= r2max:

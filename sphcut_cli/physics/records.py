@@ -15,13 +15,15 @@ def _record(fields):
 # the rigid analytic tool, tip frame (physics.contact_laws): the outward normals and the
 # directions away from the tip of the rake face and the flank, the edge arc's centre and radius
 # [m], the tip's position at t = 0 and speed along +x, the penalty factor α_c, the share η of
-# friction work turned into heat and the share of that heat sent to the tool
+# friction work turned into heat and the share of that heat sent to the tool, and how far ahead
+# of the tip the workpiece moves (layout.RESTING beyond it; infinite: all of it) [m]
 TOOL = _record([
     ("rake_nx", "f8"), ("rake_ny", "f8"), ("flank_nx", "f8"), ("flank_ny", "f8"),
     ("rake_tx", "f8"), ("rake_ty", "f8"), ("flank_tx", "f8"), ("flank_ty", "f8"),
     ("arc_x", "f8"), ("arc_y", "f8"), ("edge_radius", "f8"),
     ("tip_x0", "f8"), ("tip_y0", "f8"), ("speed", "f8"),
     ("contact_stiffness", "f8"), ("heat_fraction", "f8"), ("heat_to_tool_fraction", "f8"),
+    ("moving_ahead", "f8"),
 ])
 
 # one case's friction law: Eq. (2) μ(T) = μ0 [1 − θ^q] (law TEMPERATURE) or Eq. (1), constant μ

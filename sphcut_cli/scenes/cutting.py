@@ -12,7 +12,7 @@ from ..physics.build import PhysicsOptions
 from ..physics.contact_laws import lowest_point_offset, tool_record
 from ..physics.layout import (
     FIXED_TEMPERATURE, FIXED_VELOCITY, IMPX, IMPY, MAT_RHO0, QTOOL, WCON, WFR, FNX, FNY, FTX,
-    FTY, T, X, Y,
+    FTY, RESTING, T, X, Y,
 )
 from ..physics.records import LAW_COULOMB, LAW_TEMPERATURE, friction_laws
 from ..engine.health import HealthLimits
@@ -108,8 +108,13 @@ def build(case, points=None):
         material = np.concatenate([material, np.full(len(tx), TOOL, dtype=np.int64)])
         vx = np.concatenate([vx, np.full(len(tx), speed)])   # moved rigidly: no forces act
 
+    ahead = math.inf if wp.moving_ahead_mm is None else wp.moving_ahead_mm * 1e-3
+    n_wp = len(xs) * len(ys)
+    resting = np.zeros(len(x), dtype=bool)
+    resting[:n_wp] = x[:n_wp] - tip_x >= ahead   # as contact_i releases them
+    flags = np.where(resting, flags | RESTING, flags)
     tool = tool_record(tl.rake_angle_deg, tl.clearance_angle_deg, tl.edge_radius_mm * 1e-3,
-                       tip_x0=tip_x, tip_y0=tip_y, speed=speed,
+                       tip_x0=tip_x, tip_y0=tip_y, speed=speed, moving_ahead=ahead,
                        contact_stiffness=case.numerics.contact_stiffness,
                        heat_fraction=case.friction.heat_fraction,
                        heat_to_tool_fraction=case.friction.heat_to_tool_fraction)
