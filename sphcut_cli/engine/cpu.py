@@ -20,9 +20,11 @@ from .schedule import (
     step_schedule,
 )
 
-# No fastmath: its contraction and reciprocals (1.2× on the rates) change the round-off, and
-# with it the realisation of the under-resolved chip, which the CUDA engine, compiled without
-# them, would then not share.
+# No fastmath: its reciprocals and reordering (1.2× on the rates) change the round-off, and with
+# it the realisation of the under-resolved chip. Its fused multiply–adds alone (which the CUDA
+# engine's compiler makes by default) save 6 % of the pair loop, but the compiler fuses the
+# vectorised blocks and the one-pair-at-a-time walk differently, so that a point's numbers
+# would depend on the batch it ran in.
 OPTS = dict(parallel=True, cache=False, error_model="numpy", boundscheck=False)
 PAIR_SUM_ARGS = ("items", "where", "s", "aux", "iv", "wbeg", "wend", "wlist", "mat", "num", "acc",
                  "views", "scratch", "scratch_j")

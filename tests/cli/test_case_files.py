@@ -52,6 +52,7 @@ BAD = [  # (override or file content, key named in the message, words in the mes
     ("tool.edge_radius_mm=-0.01", "tool.edge_radius_mm", "must be >= 0"),
     ("cut.depth_mm=0.3", "cut.depth_mm", "must be < workpiece.height_mm"),
     ("cut.length_mm=1.9", "cut.length_mm", "must leave twice the height uncut"),
+    ("workpiece.moving_ahead_mm=0.5", "workpiece.moving_ahead_mm", "at least twice the height"),
     ("workpiece.particles_over_height=10", "workpiece.particles_over_height", "4 particles across"),
     ("sweep.mu0=[]", "sweep.mu0", "must not be empty"),
     ("sweep.mu0=[-0.1, 0.5]", "sweep.mu0", "must be >= 0"),

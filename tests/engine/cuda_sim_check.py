@@ -14,7 +14,7 @@ from numba import config  # noqa: E402
 
 from sphcut_cli.bench.agreement import advance_copies, relative_differences  # noqa: E402
 from sphcut_cli.case.load import load_case  # noqa: E402
-from sphcut_cli.physics.layout import EPS  # noqa: E402
+from sphcut_cli.physics.layout import EPS, FLAGS, RESTING  # noqa: E402
 from sphcut_cli.scenes import build_scene  # noqa: E402
 
 # 16 × 7 lattice nodes a case, 224 particles in the batch
@@ -32,6 +32,7 @@ def main(case_file, n_steps, *overrides):
     report = {"n_particles": int(state.n), "n_cases": int(state.grid.n_cases),
               "in_contact": int((np.abs(states["cpu"].cont[0]) > 0).sum()),
               "plastic": int((states["cpu"].s[EPS] > 0).sum()),
+              "resting": int((states["cpu"].iv[FLAGS] & RESTING > 0).sum()),
               "return_norm": scene.options.return_norm}
     report.update(relative_differences(states["cpu"], states["cuda"]))
     print(json.dumps(report))

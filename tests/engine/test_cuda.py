@@ -79,6 +79,14 @@ def test_simulated_cuda_engine_matches_the_cpu_engine_with_the_reference_solvers
         assert rep[k] <= 1e-13, (k, rep[k])
 
 
+def test_simulated_cuda_engine_matches_the_cpu_engine_with_the_workpiece_resting_ahead():
+    # the tiny cut's last columns rest (workpiece.moving_ahead_mm, twice its 0.1 mm height)
+    rep = _simulate(str(CASES / "ti6al4v-quick.toml"), "3", "workpiece.moving_ahead_mm=0.2")
+    assert rep["resting"] > 0 and rep["in_contact"] > 0
+    for k in ("s", "d", "aux", "cont", "iv"):
+        assert rep[k] <= 1e-13, (k, rep[k])
+
+
 def test_simulated_cuda_engine_matches_the_cpu_engine_on_the_corrected_plate():
     rep = _simulate("plate", "3")
     assert rep["corrected"] and rep["n_particles"] <= 200
