@@ -76,6 +76,6 @@ def test_the_moving_particles_rates_are_the_gathers_and_the_resting_have_none(bl
     resting = ((state.iv[FLAGS] & RESTING) != 0)[order_s]
     assert resting.sum() > 100 and (~resting).sum() > 100
     assert (d_s[:, resting] == 0.0).all() and (d_g[:, resting] == 0.0).all()
+    # each rate to 10⁻¹² of its largest value (the two add the same terms in other orders)
     scale = np.abs(d_g[:, ~resting]).max(axis=1, keepdims=True)
-    np.testing.assert_allclose(d_s[:, ~resting], d_g[:, ~resting], rtol=0,
-                               atol=1e-12 * scale.max())
+    assert (np.abs(d_s[:, ~resting] - d_g[:, ~resting]) <= 1e-12 * scale).all()
