@@ -59,7 +59,8 @@ def make_scalar_physics(precision="float64", return_norm="correct"):
     (ns.pair_reciprocals, ns.artificial_viscosity, ns.artificial_stress, ns.pair_weight,
      ns.shifted_pair_weight, ns.xsph_weight) = make_stabilisers(F)
     ns.mls_gradient_rows = make_consistency(F)
-    ns.tool_gap, ns.friction_coefficient, ns.penalty_force, ns.friction_force = make_contact(
+    (ns.tool_gap, ns.friction_coefficient, ns.penalty_force, ns.friction_force,
+     ns.rests_ahead) = make_contact(
         F, ns.homologous_temperature)
     return ns
 

@@ -103,4 +103,10 @@ def make_contact(F, homologous_temperature):
             return limit * sx / s, limit * sy / s, True
         return sx, sy, False
 
-    return tool_gap, friction_coefficient, penalty_force, friction_force
+    @njit(inline="always", cache=True)
+    def rests_ahead(x, tip_x, moving_ahead):
+        """method.md §3: whether workpiece at x rests, lying at least moving_ahead ahead of the
+        tool's tip at tip_x [m] (x a number or an array)."""
+        return x - tip_x >= moving_ahead
+
+    return tool_gap, friction_coefficient, penalty_force, friction_force, rests_ahead

@@ -20,6 +20,7 @@ def make_contact_i(ph):
     zero, half = F(0.0), F(0.5)
     tool_gap, penalty_force = ph.tool_gap, ph.penalty_force
     friction_force, friction_coefficient = ph.friction_force, ph.friction_coefficient
+    rests_ahead = ph.rests_ahead
 
     @njit(inline="always", cache=True)
     def contact_i(i, s, s0, cont, iv, mat, tool, friction, t, dt):
@@ -36,7 +37,7 @@ def make_contact_i(ph):
         speed = tl.speed
         if iv[FLAGS, i] & RESTING:
             # it moves from the step the tool's tip comes within moving_ahead of it, from rest
-            if s[X, i] - (tl.tip_x0 + speed * t) < tl.moving_ahead:
+            if not rests_ahead(s[X, i], tl.tip_x0 + speed * t, tl.moving_ahead):
                 iv[FLAGS, i] &= ~RESTING
             return
         # the work the force of the step just taken took from the tool's motion, at the mean

@@ -109,9 +109,8 @@ def build(case, points=None):
         vx = np.concatenate([vx, np.full(len(tx), speed)])   # moved rigidly: no forces act
 
     ahead = math.inf if wp.moving_ahead_mm is None else wp.moving_ahead_mm * 1e-3
-    n_wp = len(xs) * len(ys)
-    resting = np.zeros(len(x), dtype=bool)
-    resting[:n_wp] = x[:n_wp] - tip_x >= ahead   # as contact_i releases them
+    rests_ahead = make_scalar_physics("float64").rests_ahead   # as contact_i releases them
+    resting = (material == WORKPIECE) & rests_ahead(x, tip_x, ahead)
     flags = np.where(resting, flags | RESTING, flags)
     tool = tool_record(tl.rake_angle_deg, tl.clearance_angle_deg, tl.edge_radius_mm * 1e-3,
                        tip_x0=tip_x, tip_y0=tip_y, speed=speed, moving_ahead=ahead,
