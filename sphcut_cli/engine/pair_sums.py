@@ -184,6 +184,19 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
                 a[13], a[14], a[15], False, a[17], a[18], a[19], a[20], a[21], a[22], a[23],
                 a[24], a[25], a[26])
 
+    # the thermal-only and the any-exponent forms of a block's arithmetic are functions of their
+    # own, each compiled once: numba's inlining of all three forms into the walk took twice the
+    # compilation; the mechanical particles' form with Gray's exponent, the hot one, stays inlined
+    @njit(cache=False, error_model="numpy", boundscheck=False)
+    def thermal_block(a, buf, nm, pc):
+        """A thermal-only particle's block (block_increments with `carries stress` False)."""
+        block_increments(thermal_only(a), buf, nm, pc)
+
+    @njit(cache=False, error_model="numpy", boundscheck=False)
+    def general_block(a, buf, nm, pc):
+        """A block with any exponent."""
+        block_increments(a, buf, nm, pc)
+
     @njit(inline="always", cache=False)
     def add_block(a, buf, jb, nm, pc, c, acc, sums):
         """The block's pairs into particle a's sums (returned) and its neighbours' (in acc), in
@@ -194,7 +207,7 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
         # multiplications, not a pow() call that would keep the loop from being vectorised
         lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work = sums
         if not a[16]:
-            block_increments(thermal_only(a), buf, whole_vectors(nm), pc)
+            thermal_block(a, buf, whole_vectors(nm), pc)
             o = (ROW_OUT + 8) * B
             for m in range(nm):   # the other terms are zero
                 heat += buf[U(o + m)]
@@ -206,7 +219,7 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
             block_increments(a, buf, whole_vectors(nm),
                              (pc[0], pc[1], pc[2], pc[3], pc[4], pc[5], four, pc[7]))
         else:
-            block_increments(a, buf, whole_vectors(nm), pc)
+            general_block(a, buf, whole_vectors(nm), pc)
         for m in range(nm):
             o = ROW_OUT * B + m
             lxx += buf[U(o)]
