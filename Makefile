@@ -25,9 +25,10 @@ demo: $(STAMP)
 	$(BIN)/sphcut sweep cases/ti6al4v-quick.toml --out results/demo $(DEMO_SET)
 	$(BIN)/sphcut fit results/demo
 
-# one worker process per core, each test file on one worker (its module fixtures built once)
+# one worker process per core, each test file on one worker (its module fixtures built once),
+# the longest files first (tests/conftest.py)
 test: $(STAMP)
-	$(BIN)/python -m pytest -q -n auto --dist loadfile
+	$(BIN)/python -m pytest -q -n auto --dist loadfile --no-loadscope-reorder
 
 # Wheels for the GPU machines (Python 3.12, no network): what sphcut needs beyond their image.
 gpu-wheels:

@@ -13,3 +13,36 @@ os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba_cache"))
 if os.environ.get("PYTEST_XDIST_WORKER"):
     import numba
     numba.set_num_threads(1)
+
+# the files that take longest (seconds of one cold run on 2 cores, compilation included), run
+# first: `make test` hands whole files to its workers in collection order
+# (--no-loadscope-reorder), so that no long file starts when the other worker is nearly done
+LONGEST_FIRST = (
+    "validation/test_gray_2001_plate.py",    # 350
+    "identify/test_identifiability.py",      # 274
+    "validation/test_time_step.py",          # 213
+    "validation/test_cutting.py",            # 210
+    "engine/test_cpu_vs_naive.py",           # 166
+    "bench/test_gpu_check_script.py",        # 142
+    "engine/test_cuda.py",                   # 137
+    "validation/test_health_checks.py",      # 109
+    "slurm/test_slurm_array.py",             # 97
+    "cli/test_crash_safety.py",              # 88
+    "engine/test_compile_cache.py",          # 85
+    "cli/test_sweep.py",                     # 85
+    "engine/test_artificial_stress.py",      # 73
+    "validation/test_second_alloy.py",       # 72
+    "validation/test_energy_books.py",       # 69
+)
+
+
+assert all((ROOT / "tests" / name).exists() for name in LONGEST_FIRST), "a file named above moved"
+
+
+def pytest_collection_modifyitems(items):
+    rank = {name: k for k, name in enumerate(LONGEST_FIRST)}
+
+    def order(item):
+        path = Path(str(item.fspath)).resolve().relative_to(ROOT / "tests").as_posix()
+        return rank.get(path, len(rank))
+    items.sort(key=order)   # stable: the other files keep their order, after these
