@@ -34,6 +34,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--case", default=str(ROOT / "cases" / "ti6al4v-quick.toml"))
     ap.add_argument("--rows", type=int, default=29)
+    ap.add_argument("--set", action="append", default=[], help="a case override, as in sphcut")
     ap.add_argument("--advance-steps", type=int, default=20000)
     ap.add_argument("--calls", type=int, default=40)
     ap.add_argument("--against", type=Path,
@@ -44,7 +45,7 @@ def main():
         # hand the other one this one's compiled loop
         os.environ["SPHCUT_CACHE_DIR"] = "off"
     scene = build_scene(load_case(Path(args.case),
-                                  [f"workpiece.particles_over_height={args.rows}"]))
+                                  [f"workpiece.particles_over_height={args.rows}"] + args.set))
     st = scene.state()
     eng = CpuEngine(scene.options)
     eng.prepare(st)
