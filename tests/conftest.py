@@ -35,14 +35,9 @@ LONGEST_FIRST = (
     "validation/test_energy_books.py",       # 69
 )
 
-
 assert all((ROOT / "tests" / name).exists() for name in LONGEST_FIRST), "a file named above moved"
 
 
 def pytest_collection_modifyitems(items):
-    rank = {name: k for k, name in enumerate(LONGEST_FIRST)}
-
-    def order(item):
-        path = Path(str(item.fspath)).resolve().relative_to(ROOT / "tests").as_posix()
-        return rank.get(path, len(rank))
-    items.sort(key=order)   # stable: the other files keep their order, after these
+    rank = {(ROOT / "tests" / name).resolve(): k for k, name in enumerate(LONGEST_FIRST)}
+    items.sort(key=lambda item: rank.get(Path(item.path).resolve(), len(rank)))   # stable
