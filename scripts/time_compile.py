@@ -1,5 +1,5 @@
 """How long the CPU's pair loop takes to compile, for this version and others, in one process
-(this machine's speed wanders between processes), in turn:
+(a machine's speed wanders between processes), in turn:
 
     git show REV:sphcut_cli/engine/pair_sums.py > /tmp/old_pair_sums.py
     SPHCUT_CACHE_DIR=off NUMBA_NUM_THREADS=1 python scripts/time_compile.py \
