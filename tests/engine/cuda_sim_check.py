@@ -32,7 +32,7 @@ def main(case_file, n_steps, *overrides):
     report = {"n_particles": int(state.n), "n_cases": int(state.grid.n_cases),
               "in_contact": int((np.abs(states["cpu"].cont[0]) > 0).sum()),
               "plastic": int((states["cpu"].s[EPS] > 0).sum()),
-              "resting": int((states["cpu"].iv[FLAGS] & RESTING > 0).sum()),
+              "resting": int(((states["cpu"].iv[FLAGS] & RESTING) != 0).sum()),
               "return_norm": scene.options.return_norm}
     report.update(relative_differences(states["cpu"], states["cuda"]))
     print(json.dumps(report))
