@@ -9,7 +9,7 @@ from sphcut_cli.engine.state import Grid, State
 from sphcut_cli.physics.build import PhysicsOptions
 from sphcut_cli.physics.layout import (
     CASE, DRHO, DSXX, DSXY, DSYY, DSZZ, DT, DVX, DVY, DWAS, DWVISC, DX, DY, FIXED_TEMPERATURE,
-    FIXED_VELOCITY, PID, SXX, SXY, SYY, SZZ, X, Y,
+    FIXED_VELOCITY, FLAGS, PID, RESTING, SXX, SXY, SYY, SZZ, X, Y,
 )
 from sphcut_cli.physics.records import NUMERICS, record
 from sphcut_cli.scenes.common import material_row
@@ -113,3 +113,29 @@ def test_sort_keeps_every_particle_once():
     assert sorted(st.iv[PID]) == list(range(st.n))
     cells = st.iv[4]
     assert np.all(np.diff(cells) >= 0)
+
+
+@pytest.mark.parametrize("blocks,h_over_dx", [(False, 1.5), (True, 3.0)])
+def test_particles_at_rest_have_no_rates_and_the_others_the_oracles(blocks, h_over_dx):
+    """A particle at rest (layout.RESTING) is neither advanced nor given rates, but the particles
+    that move sum their pairs with it as with any other: their rates are the oracle's over every
+    pair, the pairs of two resting particles (left out by the pair sums) included."""
+    st = batch(5, h_over_dx)
+    resting = np.random.default_rng(7).uniform(size=st.n) < 0.4
+    st.iv[FLAGS] |= np.where(resting, RESTING, 0)
+    st = cpu_rates(st, PhysicsOptions(), blocks=blocks)
+    resting = (st.iv[FLAGS] & RESTING) != 0
+    ref = naive.rates(to_naive(st), dict(h=st.num[0]["h"], alpha=1.0, beta=1.0, eps=0.3, n=4.0,
+                                         wdx=st.num[0]["kernel_at_dx"], xsph=0.5), correct=False)
+    x, y, case = st.s[X], st.s[Y], st.iv[CASE]
+    close = ((x[:, None] - x) ** 2 + (y[:, None] - y) ** 2 < 4 * st.num[0]["h"] ** 2) \
+        & (case[:, None] == case) & ~np.eye(st.n, dtype=bool)
+    assert (close & resting[:, None] & resting[None, :]).any()   # pairs left out exist
+    assert 0.3 * st.n < resting.sum() < 0.5 * st.n
+    for name, col in RATES.items():
+        if name in ("dx", "dy"):   # a resting particle's own velocity is not its rate either
+            assert np.abs(ref[name][resting]).max() > 0, name
+        scale = np.abs(ref[name]).max() + 1e-300
+        assert (st.d[col, resting] == 0.0).all(), name
+        np.testing.assert_allclose(st.d[col, ~resting], ref[name][~resting], rtol=1e-9,
+                                   atol=1e-11 * scale, err_msg=name)
