@@ -1,6 +1,7 @@
 """workpiece.moving_ahead_mm: the workpiece further ahead of the tool's tip rests, as its fixed
 end does, until the tip comes within reach. Counted on the lattice by hand, and the rates of
-the particles that move checked against the gather, which sums every pair from both sides."""
+the particles that move checked against the gather, which sums every pair from both sides (and,
+on a disordered batch, against the NumPy oracle: tests/engine/test_cpu_vs_naive.py)."""
 import copy
 import math
 
