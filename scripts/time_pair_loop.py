@@ -85,12 +85,19 @@ def call_times(loop, call, acc, calls):
     return ts
 
 
+def pair_sums_version(path, name):
+    """Another version of engine/pair_sums.py (a file), loaded as a module of the engine named
+    `name`, beside this one."""
+    spec = importlib.util.spec_from_file_location(f"sphcut_cli.engine.{name}", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def against(args, eng, st, scene, items):
     """This pair loop and the other file's, timed in turn (four rounds of --calls each), and
     their sums compared."""
-    spec = importlib.util.spec_from_file_location("sphcut_cli.engine._against", args.against)
-    other = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(other)
+    other = pair_sums_version(args.against, "_against")
     loops = {"this": eng.pair_sums,
              "other": other.make_pair_sums(scene.options, st.n >= BLOCKS_FROM_PARTICLES)}
     acc = eng.arrays["acc"]
