@@ -6,7 +6,7 @@ from functools import lru_cache
 import numpy as np
 from numba import njit, prange
 
-from ..physics.build import PhysicsOptions, make_physics
+from ..physics.build import PhysicsOptions, bodies_build, make_physics
 from ..physics.layout import (
     M, MAT, MAT_G, MAT_K, MAT_MECHANICAL, MAT_RHO0, PID, RHO, SXX, SXY, SYY, SZZ,
 )
@@ -33,16 +33,27 @@ PAIR_LOOP = Primitive("pair_loop")   # the CPU's walk of the pairs, timed as a p
 
 @lru_cache(maxsize=None)
 def make_cpu_kernels(options: PhysicsOptions):
-    """{pass name: compiled prange loop} for one physics build, plus "derived"."""
-    ph = make_physics(options)
-    loops = {name: keyed(njit(**OPTS)(build_loop(p, "cpu", ph, {"prange": prange})),
-                         f"cpu.{name}", options)
-             for name, p in all_passes(options, "cpu").items() if p != GATHER}
+    """{pass name: compiled prange loop} for one physics build, plus "derived". A loop whose
+    bodies read only some of the build's fields (physics.build.bodies_build) is the one loop of
+    every build that agrees on them: compiled, or loaded from the disk cache, once a process."""
+    loops = {name: _pass_loop(p, bodies_build(p.bodies, options))
+             for name, p in all_passes(options, "cpu").items()}
+    loops["derived"] = _derived_loop()
+    return loops
+
+
+@lru_cache(maxsize=None)
+def _pass_loop(p, options):
     # the gather, the CPU's reference only, runs serially: the parallel loop's array analysis
     # takes the pair terms' tuples for shapes
-    loops[GATHER.name] = keyed(njit(**dict(OPTS, parallel=False))(
-        build_loop(GATHER, "cpu", ph, {"prange": range})), f"cpu.{GATHER.name}", options)
+    parallel = p != GATHER
+    loop = build_loop(p, "cpu", make_physics(options), {"prange": prange if parallel else range})
+    return keyed(njit(**dict(OPTS, parallel=parallel))(loop), f"cpu.{p.name}", options)
 
+
+@lru_cache(maxsize=None)
+def _derived_loop():
+    ph = make_physics(PhysicsOptions())   # float64 output of float64 state, whatever the build
     elastic_energy_density, pressure, von_mises = (ph.elastic_energy_density, ph.pressure,
                                                    ph.von_mises)
 
@@ -60,8 +71,7 @@ def make_cpu_kernels(options: PhysicsOptions):
             out[2, i] = s[M, i] / s[RHO, i] * elastic_energy_density(
                 p, mat[m, MAT_K], s[SXX, i], s[SXY, i], s[SYY, i], s[SZZ, i], mat[m, MAT_G])
 
-    loops["derived"] = keyed(derived, "cpu.derived", options)
-    return loops
+    return keyed(derived, "cpu.derived", None)
 
 
 class CpuEngine:

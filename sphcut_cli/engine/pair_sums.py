@@ -14,7 +14,7 @@ from functools import lru_cache
 import numpy as np
 from numba import njit, prange
 
-from ..physics.build import PhysicsOptions, make_physics
+from ..physics.build import PhysicsOptions, make_physics, rates_build
 from ..physics.layout import FLAGS, RESTING, SUM_MIN_R2, X, Y
 from ..physics.rates import THERMAL_VIEW
 from .compile_cache import keyed
@@ -67,7 +67,6 @@ def view_width(options):
     return VIEW_FIELDS if options.gradient_correction else 17
 
 
-@lru_cache(maxsize=None)
 def make_pair_sums(options: PhysicsOptions, blocks=True):
     """The compiled pair loop of one physics build: pair_sums(items, where, s, aux, iv, nstart,
     nlist, mat, num, acc, views, scratch, scratch_j) adds every listed pair closer than 2h into
@@ -75,7 +74,13 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
     row, scratch and scratch_j (empty_scratch) each chunk's block.
 
     blocks: the pairs 32 at a time (vectorised; some 30 s more compilation), else one at a time;
-    the sums are the same bit for bit."""
+    the sums are the same bit for bit. Builds that agree on the rates' fields
+    (physics.build.rates_build) share the loop."""
+    return _make_pair_sums(rates_build(options), blocks)
+
+
+@lru_cache(maxsize=None)
+def _make_pair_sums(options, blocks):
     ph = make_physics(options)
     F = ph.F
     pair_constants, pair_view, pair_offset, pair_increments = (

@@ -44,6 +44,35 @@ class PhysicsOptions:
     return_norm: str = "correct"
 
 
+# the fields of a build that the pair rates read (physics.rates.make_rates_i); the return, the
+# contact and the plastic update are the integration's (physics.integration)
+RATES_FIELDS = ("precision", "mechanics", "conduction", "artificial_stress", "gradient_correction",
+                "mirror_ghosts", "image_ghosts", "shifted_artificial_stress", "energy_books")
+# the bodies that read no field of a build (the neighbour list's), and those that read only
+# the precision or only the rates' fields
+NO_FIELDS = ("index_by_id_i", "count_neighbours_i", "fill_neighbours_i", "mark_reference_i")
+PRECISION_ONLY = ("moments_i",)
+RATES_ONLY = ("rates_i", "rates_finish_i")
+
+
+def rates_build(options):
+    """options with every field that the pair rates do not read at its default: builds that
+    differ in those fields alone compile the rates' loops once."""
+    return PhysicsOptions(**{f: getattr(options, f) for f in RATES_FIELDS})
+
+
+def bodies_build(bodies, options):
+    """The least build that compiles these bodies (names of make_physics's *_i functions) as
+    `options` does: a loop over them is then shared by every build that agrees on it."""
+    if all(b in NO_FIELDS for b in bodies):
+        return PhysicsOptions()
+    if all(b in PRECISION_ONLY for b in bodies):
+        return PhysicsOptions(precision=options.precision)
+    if all(b in RATES_ONLY for b in bodies):
+        return rates_build(options)
+    return options
+
+
 @lru_cache(maxsize=None)
 def make_scalar_physics(precision="float64", return_norm="correct"):
     """The scalar physics functions for one float type and return norm, as a namespace."""
