@@ -55,6 +55,9 @@ def write_scripts(case, out_dir, shards, partition=None, time_limit=None, gpus_p
     sweep = _header(f"{case.name}-sweep", out_dir, partition, time_limit, gpus_per_task, extra)
     sweep += [f"#SBATCH --array=1-{shards}", "set -euo pipefail",
               f"export NUMBA_CACHE_DIR=${{NUMBA_CACHE_DIR:-{q(str(slurm_dir / 'numba-cache'))}}}",
+              # as many threads as CPUs the task was given (one, unless --cpus-per-task): more
+              # would contend for them, and numba's parallel loops then wait on each other
+              "export NUMBA_NUM_THREADS=${NUMBA_NUM_THREADS:-${SLURM_CPUS_PER_TASK:-1}}",
               f"{sphcut} sweep {q(str(case_file))} --out {q(str(out_dir))} "
               f"--shard \"$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT\""]
     fit = _header(f"{case.name}-fit", out_dir, partition, time_limit, 0, extra)

@@ -104,12 +104,16 @@ def cluster(tmp_path_factory):
 
 
 def test_sweep_array_and_dependent_fit_on_slurm_equal_a_local_run(cluster, tmp_path):
+    # the local run first: its loops, compiled here, are then loaded by the jobs
+    local = tmp_path / "local"
+    run_sweep(load_case(QUICK, SETS), local, plots=False, checkpoint_every_s=None)
     out = tmp_path / "slurm-sweep"
     cmd = [sys.executable, "-m", "sphcut_cli", "sweep", str(QUICK), "--out", str(out),
            "--slurm", "--shards", "2", "--submit", "--json", "--time", "00:20:00"]
     for s in SETS:
         cmd += ["--set", s]
-    r = subprocess.run(cmd, env=cluster, capture_output=True, text=True, timeout=120)
+    env = {k: v for k, v in cluster.items() if k != "NUMBA_NUM_THREADS"}   # Slurm's to say
+    r = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     job = json.loads(r.stdout)
     assert job["shards"] == 2 and job["sweep_job"] and job["fit_job"]
@@ -121,10 +125,10 @@ def test_sweep_array_and_dependent_fit_on_slurm_equal_a_local_run(cluster, tmp_p
     _wait("the array and the fit to finish", finished, 900)
     logs = sorted((out / "slurm").glob("*.log"))
     assert len(logs) == 3, [p.name for p in logs]          # two array tasks and the fit
+    for task in (p for p in logs if "-sweep-" in p.name):   # on the one CPU Slurm gave it
+        assert "(1 CPU thread(s))" in task.read_text(), task.read_text()[-800:]
     assert (out / "fit.json").exists(), "\n".join(p.read_text()[-800:] for p in logs)
 
-    local = tmp_path / "local"
-    run_sweep(load_case(QUICK, SETS), local, plots=False, checkpoint_every_s=None)
     on_slurm, here = json.loads((out / "fit.json").read_text()), fit_directory(local)
     for key in ("mu0", "q", "err_F", "err_Fc", "err_Ft"):
         assert on_slurm[key] == pytest.approx(here[key], rel=1e-12, abs=1e-12), key
