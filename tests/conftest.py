@@ -14,6 +14,14 @@ if os.environ.get("PYTEST_XDIST_WORKER"):
     import numba
     numba.set_num_threads(1)
 
+
+def child_env(**extra):
+    """The environment of a child process that runs sphcut: a worker's child takes the worker's
+    one thread too (on every core it would contend with the other workers' threads, and numba's
+    parallel loops then wait on each other)."""
+    one = {"NUMBA_NUM_THREADS": "1"} if os.environ.get("PYTEST_XDIST_WORKER") else {}
+    return dict(os.environ, **one, **extra)
+
 # the files that take longest (seconds of one cold run on 2 cores, compilation included), run
 # first: `make test` hands whole files to its workers in collection order
 # (--no-loadscope-reorder), so that no long file starts when the other worker is nearly done

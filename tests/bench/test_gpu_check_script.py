@@ -4,13 +4,13 @@ import json
 import subprocess
 import sys
 
-from tests.conftest import ROOT
+from tests.conftest import ROOT, child_env
 
 
 def test_gpu_check_smoke_writes_the_table(tmp_path):
     r = subprocess.run([sys.executable, str(ROOT / "scripts" / "gpu_check.py"), "--smoke",
                         "--engine", "cpu", "--seconds", "0.05", "--out", str(tmp_path)],
-                       cwd=ROOT, capture_output=True, text=True, timeout=600)
+                       cwd=ROOT, env=child_env(), capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr[-3000:]
     rep = json.loads((tmp_path / "gpu_check.json").read_text())
     agree = rep["agreement"]

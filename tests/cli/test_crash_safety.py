@@ -13,7 +13,7 @@ import numpy as np
 from sphcut_cli.case.load import load_case
 from sphcut_cli.results.h5 import read_result
 from sphcut_cli.sweep import point_locks, grid_points, run_sweep
-from tests.conftest import CASES, ROOT
+from tests.conftest import CASES, ROOT, child_env
 
 QUICK = CASES / "ti6al4v-quick.toml"
 SETS = ["workpiece.length_mm=0.7", "cut.length_mm=0.1", "output.history_rows=40",
@@ -59,7 +59,7 @@ def test_sweep_killed_twice_resumes_to_the_uninterrupted_result(tmp_path):
     killed = tmp_path / "killed"
     killed.mkdir()
     rng = random.Random(20261214)
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    env = child_env(PYTHONPATH=str(ROOT))
     kills = 0
     for _ in range(2):
         before = _progress_marks(killed)
