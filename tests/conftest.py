@@ -26,21 +26,23 @@ def child_env(**extra):
 # first: `make test` hands whole files to its workers in collection order
 # (--no-loadscope-reorder), so that no long file starts when the other worker is nearly done
 LONGEST_FIRST = (
-    "validation/test_gray_2001_plate.py",    # 350
-    "identify/test_identifiability.py",      # 274
-    "validation/test_time_step.py",          # 213
-    "validation/test_cutting.py",            # 210
-    "engine/test_cpu_vs_naive.py",           # 166
-    "bench/test_gpu_check_script.py",        # 142
-    "engine/test_cuda.py",                   # 137
-    "validation/test_health_checks.py",      # 109
-    "slurm/test_slurm_array.py",             # 97
-    "cli/test_crash_safety.py",              # 88
-    "engine/test_compile_cache.py",          # 85
-    "cli/test_sweep.py",                     # 85
-    "engine/test_artificial_stress.py",      # 73
-    "validation/test_second_alloy.py",       # 72
-    "validation/test_energy_books.py",       # 69
+    "validation/test_gray_2001_plate.py",    # 292
+    "identify/test_identifiability.py",      # 226
+    "validation/test_cutting.py",            # 208
+    "validation/test_time_step.py",          # 176
+    "engine/test_cuda.py",                   # 95
+    "bench/test_gpu_check_script.py",        # 63
+    "engine/test_cpu_vs_naive.py",           # 62
+    "engine/test_compile_cache.py",          # 62
+    "validation/test_energy_books.py",       # 60
+    "validation/test_second_alloy.py",       # 53
+    "validation/test_health_checks.py",      # 49
+    "cli/test_crash_safety.py",              # 46
+    "bench/test_bench.py",                   # 46
+    "cli/test_experiments.py",               # 40
+    "engine/test_artificial_stress.py",      # 38
+    "cli/test_sweep.py",                     # 38
+    "slurm/test_slurm_array.py",             # 37
 )
 
 assert all((ROOT / "tests" / name).exists() for name in LONGEST_FIRST), "a file named above moved"

@@ -35,7 +35,11 @@ def test_the_offline_shim_still_finds_what_it_patches():
     assert dispatcher.get_current_device().compute_capability == (9, 0)
 
 
-@pytest.mark.parametrize("build", BUILDS)
+# the builds compiled to PTX below are typed and lowered there
+PTX_BUILDS = ("cut-fp64", "cut-fp32")
+
+
+@pytest.mark.parametrize("build", [b for b in BUILDS if b not in PTX_BUILDS])
 def test_every_kernel_types_and_lowers(build):
     names = signatures(BUILDS[build])
     assert {"predict", "rates", "correct", "count_neighbours", "fill_neighbours"} <= set(names)
@@ -43,9 +47,11 @@ def test_every_kernel_types_and_lowers(build):
         type_check(BUILDS[build], name)
 
 
-@pytest.mark.parametrize("build", ["cut-fp64", "cut-fp32"])
+@pytest.mark.parametrize("build", PTX_BUILDS)
 def test_every_kernel_compiles_to_ptx_for_sm_90(build):
-    ptx = {name: compile_ptx(BUILDS[build], name) for name in signatures(BUILDS[build])}
+    names = signatures(BUILDS[build])
+    assert {"predict", "rates", "correct", "count_neighbours", "fill_neighbours"} <= set(names)
+    ptx = {name: compile_ptx(BUILDS[build], name) for name in names}
     for name, text in ptx.items():
         assert ".target sm_90" in text and ".entry" in text, name
     f32_ops = ptx["rates"].count(".f32")
