@@ -194,10 +194,10 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
         _fail(f"--experiment: {case_file} has no [[experiments]]", 2)
 
     def announce(name, directory):
-        import numba
+        from .sweep import cpu_threads
         return lambda todo, done: _say(
             f"sweep {name}: {len(todo) + len(done)} point(s) in this shard, {len(done)} already "
-            f"done, {len(todo)} to run → {directory} ({numba.get_num_threads()} CPU thread(s))")
+            f"done, {len(todo)} to run → {directory} ({cpu_threads()} CPU thread(s))")
     with _exit_codes(case_file), _progress(as_json) as progress:
         options = dict(shard=shard, batch=batch, retry_failed=retry_failed, progress=progress,
                        on_batch=_print_results, checkpoint_every_s=checkpoint_every or None,

@@ -145,13 +145,18 @@ def runs_on_gpu(case):
 CPU_BATCH_PARTICLES = 24_000
 
 
+def cpu_threads():
+    """The CPU engine's threads in this process (numba's)."""
+    import numba
+    return numba.get_num_threads()
+
+
 def cpu_batch_limit(case, threads=None):
     """Points per batch on the CPU: as many as fit in CPU_BATCH_PARTICLES, and no fewer than
-    the pair loop needs to give each of `threads` (numba's, where None) a chunk."""
+    the pair loop needs to give each of `threads` (cpu_threads(), where None) a chunk."""
     from .engine.chunks import CHUNKS
     if threads is None:
-        import numba
-        threads = numba.get_num_threads()
+        threads = cpu_threads()
     return max(-(-threads // CHUNKS), int(CPU_BATCH_PARTICLES // case.particles()))
 
 

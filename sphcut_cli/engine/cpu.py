@@ -6,7 +6,7 @@ from functools import lru_cache
 import numpy as np
 from numba import njit, prange
 
-from ..physics.build import PhysicsOptions, bodies_build, make_physics
+from ..physics.build import PhysicsOptions, bodies_build, make_physics, make_scalar_physics
 from ..physics.layout import (
     M, MAT, MAT_G, MAT_K, MAT_MECHANICAL, MAT_RHO0, PID, RHO, SXX, SXY, SYY, SZZ,
 )
@@ -53,7 +53,7 @@ def _pass_loop(p, options):
 
 @lru_cache(maxsize=None)
 def _derived_loop():
-    ph = make_physics(PhysicsOptions())   # float64 output of float64 state, whatever the build
+    ph = make_scalar_physics()   # float64 output of float64 state, whatever the build
     elastic_energy_density, pressure, von_mises = (ph.elastic_energy_density, ph.pressure,
                                                    ph.von_mises)
 

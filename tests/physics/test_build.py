@@ -13,8 +13,7 @@ from sphcut_cli.physics.build import (
 from sphcut_cli.physics.gradient_moments import make_moments_i
 from sphcut_cli.physics.rates import make_rates_i
 
-SWITCHES = [f.name for f in dataclasses.fields(PhysicsOptions) if f.type is bool
-            or isinstance(f.default, bool)]
+SWITCHES = [f.name for f in dataclasses.fields(PhysicsOptions) if isinstance(f.default, bool)]
 
 
 class Reads:
