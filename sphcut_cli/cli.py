@@ -188,19 +188,23 @@ def sweep(case_file: Path = typer.Argument(..., help="Cutting case file with a [
                gpus_per_task, sbatch_option or [], submit, as_json)
         return
     from .experiments import sweep_experiments
-    from .sweep import run_sweep
+    from .sweep import SweepPace, run_sweep
     out = out or Path("results") / case.name
     if experiment and not case.experiments:
         _fail(f"--experiment: {case_file} has no [[experiments]]", 2)
 
+    pace = SweepPace()
+
     def announce(name, directory):
-        from .sweep import cpu_threads
-        return lambda todo, done: _say(
-            f"sweep {name}: {len(todo) + len(done)} point(s) in this shard, {len(done)} already "
-            f"done, {len(todo)} to run → {directory} ({cpu_threads()} CPU thread(s))")
+        return lambda todo, done: _say(pace.plan(name, directory, todo, done))
+
+    def on_batch(results):
+        _print_results(results)
+        if (line := pace.after(len(results))) is not None:
+            _say(line)
     with _exit_codes(case_file), _progress(as_json) as progress:
         options = dict(shard=shard, batch=batch, retry_failed=retry_failed, progress=progress,
-                       on_batch=_print_results, checkpoint_every_s=checkpoint_every or None,
+                       on_batch=on_batch, checkpoint_every_s=checkpoint_every or None,
                        say=_say)
         if case.experiments:
             results, done, elsewhere = sweep_experiments(case, out, experiment, announce,
@@ -300,6 +304,7 @@ def fit(result_dir: Path = typer.Argument(..., help="Directory written by `sphcu
 
 def _say(text):
     err.print(text, markup=False, highlight=False, soft_wrap=True)
+
 
 
 @app.command()

@@ -15,6 +15,7 @@ import json
 import os
 import re
 import socket
+import time
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -270,6 +271,38 @@ def run_sweep(case, out_dir, shard=None, batch=0, retry_failed=False, progress=N
         if on_batch is not None:
             on_batch(batch_results)
     return results, done, elsewhere
+
+
+class SweepPace:
+    """A sweep's wall time since its plan, and what the points it has still to run would take
+    at the pace of those it has run (for a batch job's time limit; a cut's cost is its
+    particles × steps, the same for every point of a grid)."""
+
+    def plan(self, name, directory, todo, done):
+        """Start the clock on a sweep's plan (its points to run, those done before); its line."""
+        self.start, self.todo, self.run = time.monotonic(), len(todo), 0
+        return (f"sweep {name}: {len(todo) + len(done)} point(s) in this shard, {len(done)} "
+                f"already done, {len(todo)} to run → {directory} ({cpu_threads()} CPU "
+                f"thread(s))")
+
+    def after(self, n_run):
+        """The line after a batch of n_run points (None once every point has run)."""
+        self.run += n_run
+        left = self.todo - self.run
+        if left <= 0 or self.run == 0:
+            return None
+        spent = time.monotonic() - self.start
+        return (f"  {self.run} of {self.todo} point(s) run in {duration_text(spent)}; the other "
+                f"{left} at this pace: about {duration_text(spent / self.run * left)} more")
+
+
+def duration_text(seconds):
+    """A wall time for a log line: seconds, minutes or hours."""
+    if seconds < 120:
+        return f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.1f} min"
+    return f"{seconds / 3600:.1f} h"
 
 
 def verify_optimum(result_dir, body, progress=None):

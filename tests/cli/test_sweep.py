@@ -1,6 +1,7 @@
 """`sphcut sweep` and `sphcut fit` on a tiny cut: one file per grid point, resume, shards, and a
 batched point identical to the same point run alone (cases in a batch never see each other)."""
 import json
+import re
 
 import numpy as np
 import pytest
@@ -22,7 +23,8 @@ TINY = ["--set", "workpiece.length_mm=0.7", "--set", "cut.length_mm=0.05",
 @pytest.fixture(scope="module")
 def swept(tmp_path_factory):
     out = tmp_path_factory.mktemp("sweep")
-    r = runner.invoke(app, ["sweep", QUICK, "--out", str(out), "--json", *TINY])
+    # two batches of two points
+    r = runner.invoke(app, ["sweep", QUICK, "--out", str(out), "--json", "--batch", "2", *TINY])
     return out, r
 
 
@@ -39,6 +41,17 @@ def test_sweep_writes_one_complete_file_per_grid_point(swept):
         seen.add((attrs["mu0"], attrs["q"]))
         assert hist["Fc"][-1] > 0
     assert seen == {(0.2, 1.0), (0.2, 5.0), (0.8, 1.0), (0.8, 5.0)}
+
+
+def test_a_sweep_tells_what_its_other_points_would_take(swept):
+    # after the first batch, the other two points at the first two's pace take as long as they
+    # did; after the last, nothing is left to tell
+    _, r = swept
+    lines = [line for line in r.stderr.splitlines() if "at this pace" in line]
+    assert len(lines) == 1, r.stderr
+    m = re.fullmatch(r"  2 of 4 point\(s\) run in (\d+ s|[\d.]+ min); the other 2 at this "
+                     r"pace: about (\d+ s|[\d.]+ min) more", lines[0])
+    assert m and m.group(1) == m.group(2), lines[0]
 
 
 def test_sweep_resumes_without_rerunning_complete_points(swept):
