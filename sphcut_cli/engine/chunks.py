@@ -6,7 +6,7 @@ lower id, so a particle's walk list holds its neighbours of higher id.
 import numpy as np
 from numba import njit, prange
 
-from ..physics.layout import CASE, MAT, MAT_MECHANICAL, N_SUMS, PID, SUM_MIN_R2
+from ..physics.layout import CASE, FLAGS, MAT, MAT_MECHANICAL, N_SUMS, PID, SUM_MIN_R2, TOOL
 
 # chunks per case: two threads' work for a single run; a fixed number (not the thread count),
 # so that the sums' order, and so the numbers, do not depend on the machine
@@ -52,19 +52,28 @@ def first_higher(pid, i, iv, nstart, nlist):
     return k0
 
 
+@njit(inline="always", cache=True)
+def walked(i, j, iv, tool_pairs):
+    """Whether the walk takes the pair of i and j: not a pair of two tool particles where the
+    tool's stencil sums those (engine.tool_stencil)."""
+    return not (tool_pairs and (iv[FLAGS, i] & TOOL) and (iv[FLAGS, j] & TOOL))
+
+
 @njit(parallel=True, cache=True, error_model="numpy", boundscheck=False)
-def walk_lists(items, where, iv, nstart, nlist, wbeg, wend, wlist):
+def walk_lists(items, where, iv, nstart, nlist, wbeg, wend, wlist, tool_pairs):
     """The lists as the pair loop walks them, built once per list build: for every chunk
     (chunk_table), in id order, each particle's neighbours of higher id (each pair is evaluated
-    from its lower id's side) in wlist[wbeg[id]:wend[id]]. The walk then reads its lists in the
-    order it stores them, not scattered over memory in the particles' cell order."""
+    from its lower id's side) in wlist[wbeg[id]:wend[id]], less the tool's own pairs where
+    tool_pairs (its stencil sums them). The walk then reads its lists in the order it stores
+    them, not scattered over memory in the particles' cell order."""
     n_items = items.shape[0]
     size = np.zeros(n_items + 1, dtype=np.int64)
     for item in prange(n_items):
         n = 0
         for pid in range(items[item, 1], items[item, 2]):
             i = where[pid]
-            n += nstart[i + 1] - first_higher(pid, i, iv, nstart, nlist)
+            for k in range(first_higher(pid, i, iv, nstart, nlist), nstart[i + 1]):
+                n += walked(i, nlist[k], iv, tool_pairs)
         size[item + 1] = n
     for item in range(n_items):
         size[item + 1] += size[item]
@@ -74,8 +83,9 @@ def walk_lists(items, where, iv, nstart, nlist, wbeg, wend, wlist):
             i = where[pid]
             wbeg[pid] = w
             for k in range(first_higher(pid, i, iv, nstart, nlist), nstart[i + 1]):
-                wlist[w] = nlist[k]
-                w += 1
+                if walked(i, nlist[k], iv, tool_pairs):
+                    wlist[w] = nlist[k]
+                    w += 1
             wend[pid] = w
 
 

@@ -15,6 +15,7 @@ from .compile_cache import keyed
 from .neighbour_lists import NeighbourLists
 from .chunks import chunk_table, empty_sums, walk_lists
 from .pair_sums import BLOCKS_FROM_PARTICLES, empty_scratch, make_pair_sums, view_width
+from .tool_stencil import build_tool_stencil, empty_stencil, uses_tool_stencil
 from .schedule import (
     FINISH, GATHER, REORDERED, PairSum, Primitive, all_passes, build_loop, rebuild_schedule,
     step_schedule,
@@ -26,8 +27,10 @@ from .schedule import (
 # vectorised blocks and the one-pair-at-a-time walk differently, so that a point's numbers
 # would depend on the batch it ran in.
 OPTS = dict(parallel=True, cache=False, error_model="numpy", boundscheck=False)
+# the tool's conduction stencil (engine.tool_stencil), by particle id
+STENCIL = ("sbeg", "send", "spartner", "scoef_a", "scoef_b", "snear2")
 PAIR_SUM_ARGS = ("items", "where", "s", "aux", "iv", "wbeg", "wend", "wlist", "mat", "num", "acc",
-                 "views", "scratch", "scratch_j")
+                 "views", "scratch", "scratch_j") + STENCIL
 PAIR_LOOP = Primitive("pair_loop")   # the CPU's walk of the pairs, timed as a pass of its own
 
 
@@ -116,6 +119,10 @@ class CpuEngine:
             xref=np.zeros((2, n)), grid=g.int_params(), gf=g.float_params())
         a = self.arrays
         a["scratch"], a["scratch_j"] = empty_scratch(a["items"].shape[0])
+        # taken at the first list build, from the pair terms of that step's predictor
+        self.tool_pairs = uses_tool_stencil(self.options) and not self.gather
+        self.stencil_due = self.tool_pairs
+        a.update(zip(STENCIL, empty_stencil(a["where"].shape[0])))
         self.spare = {k: np.empty_like(getattr(state, k)) for k in REORDERED}
 
     def _args(self, state, names, dt, t):
@@ -170,8 +177,13 @@ class CpuEngine:
             a = self.arrays
             t0 = time.perf_counter() if self.pass_time is not None else None
             walk_lists(a["items"], a["where"], state.iv, a["nstart"], a["nlist"], a["wbeg"],
-                       a["wend"], a["wlist"])
+                       a["wend"], a["wlist"], self.tool_pairs)
             self._add_time("walk_lists", t0)
+            if self.stencil_due:
+                a.update(zip(STENCIL, build_tool_stencil(
+                    self.options, state.s, state.aux, state.iv, state.mat, state.num,
+                    a["nstart"], a["nlist"], a["where"])))
+                self.stencil_due = False
             self.lists.rebuilt()
 
     def sort_by_cell(self, state, dt, t):

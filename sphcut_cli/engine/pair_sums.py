@@ -18,6 +18,7 @@ from ..physics.build import PhysicsOptions, make_physics, rates_build
 from ..physics.layout import FLAGS, RESTING, SUM_MIN_R2, X, Y
 from ..physics.rates import THERMAL_VIEW
 from .compile_cache import keyed
+from .tool_stencil import make_apply
 
 # a particle's pairs are evaluated BLOCK at a time from a scratch of their views (field-major, a
 # constant row stride): in that form the compiler evaluates a vector of pairs at once (four in
@@ -68,10 +69,11 @@ def view_width(options):
 
 
 def make_pair_sums(options: PhysicsOptions, blocks=True):
-    """The compiled pair loop of one physics build: pair_sums(items, where, s, aux, iv, nstart,
-    nlist, mat, num, acc, views, scratch, scratch_j) adds every listed pair closer than 2h into
-    acc (engine particle index); views (n × view_width) holds each particle's pair_view in a
-    row, scratch and scratch_j (empty_scratch) each chunk's block.
+    """The compiled pair loop of one physics build: pair_sums(items, where, s, aux, iv, wbeg,
+    wend, wlist, mat, num, acc, views, scratch, scratch_j, *stencil) adds every pair of the walk
+    lists closer than 2h, and the tool's pairs from its stencil (engine.tool_stencil), into acc
+    (engine particle index); views (n × view_width) holds each particle's pair_view in a row,
+    scratch and scratch_j (empty_scratch) each chunk's block.
 
     blocks: the pairs 32 at a time (vectorised; some 30 s more compilation), else one at a time;
     the sums are the same bit for bit. Builds that agree on the rates' fields
@@ -91,6 +93,7 @@ def _make_pair_sums(options, blocks):
     B = BLOCK
     U = np.uint64   # an index known not to be negative: no wrap-around code
     LANES = vector_lanes(np.dtype(F).itemsize)
+    tool_stencil = make_apply(F)
 
     @njit(inline="always", cache=False)
     def store_view(v, buf, o, st):
@@ -315,13 +318,16 @@ def _make_pair_sums(options, blocks):
 
     @njit(parallel=True, cache=False, error_model="numpy", boundscheck=False)
     def pair_sums_in_blocks(items, where, s, aux, iv, wbeg, wend, wlist, mat, num, acc, views,
-                            scratch, scratch_j):
+                            scratch, scratch_j, sbeg, send, spartner, scoef_a, scoef_b, snear2):
         pc = pair_constants(num)
         for i in prange(s.shape[1]):   # what each particle shows its neighbours, in a row
             store_view(pair_view(i, s, aux, iv, mat), views, i * VW, 1)
         for item in prange(items.shape[0]):
-            walk_chunk(items[item, 0], items[item, 1], items[item, 2], where, s, iv, wbeg, wend,
-                       wlist, views, pc, acc, scratch[item], scratch_j[item])
+            c, first, end_id = items[item, 0], items[item, 1], items[item, 2]
+            walk_chunk(c, first, end_id, where, s, iv, wbeg, wend, wlist, views, pc, acc,
+                       scratch[item], scratch_j[item])
+            tool_stencil(c, first, end_id, where, s, acc, sbeg, send, spartner, scoef_a,
+                         scoef_b, snear2)
 
     @njit(cache=False, error_model="numpy", boundscheck=False)
     def walk_pairs(c, first, end_id, where, s, aux, iv, wbeg, wend, wlist, mat, pc, acc):
@@ -370,11 +376,14 @@ def _make_pair_sums(options, blocks):
 
     @njit(parallel=True, cache=False, error_model="numpy", boundscheck=False)
     def pair_sums_one_at_a_time(items, where, s, aux, iv, wbeg, wend, wlist, mat, num, acc,
-                                views, scratch, scratch_j):
+                                views, scratch, scratch_j, sbeg, send, spartner, scoef_a,
+                                scoef_b, snear2):
         pc = pair_constants(num)
         for item in prange(items.shape[0]):
-            walk_pairs(items[item, 0], items[item, 1], items[item, 2], where, s, aux, iv, wbeg,
-                       wend, wlist, mat, pc, acc)
+            c, first, end_id = items[item, 0], items[item, 1], items[item, 2]
+            walk_pairs(c, first, end_id, where, s, aux, iv, wbeg, wend, wlist, mat, pc, acc)
+            tool_stencil(c, first, end_id, where, s, acc, sbeg, send, spartner, scoef_a,
+                         scoef_b, snear2)
 
     if blocks:
         return keyed(pair_sums_in_blocks, "pair_sums.blocks", options)

@@ -14,6 +14,7 @@ from ..physics.layout import (
     FIXED_TEMPERATURE, FIXED_VELOCITY, IMPX, IMPY, MAT_RHO0, QTOOL, WCON, WFR, FNX, FNY, FTX,
     FTY, RESTING, T, X, Y,
 )
+from ..physics.layout import TOOL as RIGID_TOOL   # the flag (TOOL below is the material)
 from ..physics.records import LAW_COULOMB, LAW_TEMPERATURE, friction_laws
 from ..engine.health import HealthLimits
 from ..engine.separation import pieces
@@ -104,7 +105,8 @@ def build(case, points=None):
         gap_fn = make_scalar_physics("float64").tool_gap
         tx, ty, far = tool_particles(shape, gap_fn, lowest_point_offset(shape), dx, size)
         x, y = np.concatenate([x, tx + tip_x]), np.concatenate([y, ty + tip_y])
-        flags = np.concatenate([flags, np.where(far, FIXED_TEMPERATURE, 0)]).astype(np.int64)
+        flags = np.concatenate([flags, np.where(far, FIXED_TEMPERATURE, 0) | RIGID_TOOL]).astype(
+            np.int64)
         material = np.concatenate([material, np.full(len(tx), TOOL, dtype=np.int64)])
         vx = np.concatenate([vx, np.full(len(tx), speed)])   # moved rigidly: no forces act
 
