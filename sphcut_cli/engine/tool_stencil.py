@@ -5,8 +5,9 @@ each pair of two of them conducts heat with a coefficient that never changes: th
 Brookshaw term (physics.rates.pair_increments) is c (T_a − T_b), c that term at T_a − T_b = 1.
 The coefficients are taken once, from the pair's lattice offset (a whole number of spacings,
 the same after a resume), and each step adds c (T_a − T_b) to both particles' heat sums; the
-walk lists leave such pairs out (engine.chunks.walk_lists). A tool pair cost the walk as much as
-a third of a workpiece pair; its term from the stencil costs a multiply–add.
+walk lists leave such pairs out (engine.chunks.walk_lists). A tool particle's pairs cost the walk
+some 0.6 of a workpiece particle's (kernel, reciprocals and heat in its blocks); from the
+stencil a multiply–add each.
 
 The gather (the CUDA engine's summation, and the CPU's reference) evaluates the same pairs from
 their current positions, which the integration keeps on the lattice to round-off.
