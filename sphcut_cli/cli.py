@@ -306,7 +306,6 @@ def _say(text):
     err.print(text, markup=False, highlight=False, soft_wrap=True)
 
 
-
 @app.command()
 def bench(suite: str = typer.Option("quick", "--suite",
                                     help="quick (minutes on 2 cores), full (the paper's case at "

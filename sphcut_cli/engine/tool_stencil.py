@@ -73,11 +73,11 @@ def _makers(options):
         return dx, dy, dx * dx + dy * dy
 
     @njit(inline="always", cache=False)
-    def tool_pair(i, j, s, iv, r2max, num):
-        """Whether j is a tool neighbour of tool particle i of higher id, closer than 2h."""
-        if not (iv[FLAGS, j] & TOOL) or iv[PID, j] <= iv[PID, i]:
-            return False
-        return lattice_offset(i, j, s, num)[2] < r2max
+    def tool_neighbour(i, j, s, iv, r2max, num):
+        """Whether j is a tool neighbour of tool particle i closer than 2h, and their lattice
+        offset (lattice_offset)."""
+        dx, dy, r2 = lattice_offset(i, j, s, num)
+        return (iv[FLAGS, j] & TOOL) != 0 and r2 < r2max, dx, dy, r2
 
     # error_model "numpy" as the engine's loops: the pair constants of a scene without
     # artificial stress hold 1/W(Δp) = 1/0 (infinite, and never read)
@@ -88,7 +88,8 @@ def _makers(options):
             if iv[FLAGS, i] & TOOL:
                 n = 0
                 for k in range(nstart[i], nstart[i + 1]):
-                    n += tool_pair(i, nlist[k], s, iv, r2max, num)
+                    j = nlist[k]
+                    n += tool_neighbour(i, j, s, iv, r2max, num)[0] and iv[PID, j] > iv[PID, i]
                 pairs[iv[PID, i]] = n
 
     @njit(inline="always", cache=False)
@@ -110,10 +111,8 @@ def _makers(options):
             a = at_temperature(pair_view(i, s, aux, iv, mat), one)
             for k in range(nstart[i], nstart[i + 1]):
                 j = nlist[k]
-                if not (iv[FLAGS, j] & TOOL):
-                    continue
-                dx, dy, r2 = lattice_offset(i, j, s, num)
-                if r2 >= r2max:
+                near, dx, dy, r2 = tool_neighbour(i, j, s, iv, r2max, num)
+                if not near:
                     continue
                 near2[p] = min(near2[p], r2)
                 if iv[PID, j] <= p:

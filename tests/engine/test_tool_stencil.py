@@ -8,7 +8,7 @@ import pytest
 
 from sphcut_cli.case.load import load_case
 from sphcut_cli.engine.cpu import STENCIL, CpuEngine
-from sphcut_cli.physics.layout import DT, FLAGS, M, MAT, MAT_CP, PID, T, TOOL
+from sphcut_cli.physics.layout import DT, FLAGS, M, MAT, MAT_CP, PID, T, TOOL, X, Y
 from sphcut_cli.scenes import build_scene
 from tests.conftest import CASES
 
@@ -51,6 +51,26 @@ def test_the_tools_heat_rates_are_the_gathers_and_conduction_conserves_heat(bloc
     # contact's and the return's heat come in the corrector, not in the rates)
     power = by_id(st, st.s[M] * st.mat[st.iv[MAT], MAT_CP]) * summed
     assert abs(power.sum()) <= 1e-12 * np.abs(power).sum()
+
+
+def test_a_linear_temperature_conducts_nothing_inside_the_tool():
+    """Brookshaw's Laplacian of T = Tr + G x vanishes where a particle's neighbourhood is whole
+    (its pairs cancel by the lattice's symmetry); at the tool's faces it does not."""
+    scene, st, _ = heated_cut(0)
+    st.s[T] = 300.0 + 1e6 * st.s[X]   # 1 K/µm
+    eng = CpuEngine(scene.options)
+    eng.prepare(st)
+    eng.rates_at(st)
+    h2 = (2.0 * float(st.num[0]["h"])) ** 2
+    tool = (st.iv[FLAGS] & TOOL) != 0
+    d2 = (st.s[X, :, None] - st.s[X]) ** 2 + (st.s[Y, :, None] - st.s[Y]) ** 2
+    near = d2 < h2
+    whole = tool & (near.sum(axis=1) == near[tool][:, tool].sum(axis=1).max()) & \
+        ~(near & ~tool).any(axis=1)
+    assert whole.sum() > 10
+    rate = np.abs(st.d[DT])
+    assert rate[tool & ~whole].max() > 1e3   # K/s at the faces
+    assert rate[whole].max() <= 1e-9 * rate[tool & ~whole].max()
 
 
 def test_the_stencil_taken_after_the_tool_has_moved_is_the_first_one():
