@@ -168,10 +168,12 @@ class ArtificialStress(Section):
     weight: Literal["gray", "shifted"] = "gray"
 
 
-# the default ω_max dt of each gradient form (by gradient_correction), under the stable limits
-# measured on the plate (docs/method.md §6): 0.58–0.67 with the corrected gradient for
-# ν = 0 … 0.49, 0.69–0.74 with the kernel's for ν = 0 … 0.3
-CFL_DEFAULT = {False: 0.64, True: 0.5}
+# the default ω_max dt of each integrator and gradient form (by gradient_correction), under the
+# stable limits measured on the plate (docs/method.md §6): the predictor–corrector 0.58–0.67 with
+# the corrected gradient for ν = 0 … 0.49, 0.69–0.74 with the kernel's for ν = 0 … 0.3; the
+# symplectic Euler scheme 1.7–1.8 and over 1.8, 1.1–1.2 and over 1.3
+CFL_DEFAULT = {("predictor_corrector", False): 0.64, ("predictor_corrector", True): 0.5,
+               ("symplectic_euler", False): 1.0, ("symplectic_euler", True): 1.5}
 
 
 class Numerics(Section):
@@ -179,14 +181,20 @@ class Numerics(Section):
     @classmethod
     def _cfl_of_the_gradient(cls, data):
         if isinstance(data, dict) and data.get("cfl") is None:
-            data = dict(data, cfl=CFL_DEFAULT[bool(data.get("gradient_correction", False))])
+            form = (data.get("integrator", "predictor_corrector"),
+                    bool(data.get("gradient_correction", False)))
+            if form in CFL_DEFAULT:   # else the integrator's own error is reported
+                data = dict(data, cfl=CFL_DEFAULT[form])
         return data
 
     engine: Literal["auto", "cpu", "cuda"] = "auto"
     precision: Literal["float64", "float32"] = "float64"
     h_over_dx: Annotated[float, Field(ge=1.0, le=2.5)] = 1.5
+    # the time integration: "predictor_corrector" (one rate evaluation a step) or
+    # "symplectic_euler" (two, the velocity first: stable to a larger cfl; docs/method.md §6)
+    integrator: Literal["predictor_corrector", "symplectic_euler"] = "predictor_corrector"
     # ω_max dt, the step against the fastest mode of the discrete operator (scenes.time_step);
-    # unset: CFL_DEFAULT of the gradient's form
+    # unset: CFL_DEFAULT of the integrator and the gradient's form
     cfl: Annotated[float, Field(gt=0, le=3.0)] = None
     xsph: Annotated[float, Field(ge=0, le=1)] = 0.15
     # inertia ×f for a √f larger time step (cutting only: ρ·f in the momentum equation and the

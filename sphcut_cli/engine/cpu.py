@@ -17,7 +17,7 @@ from .chunks import chunk_table, empty_sums, walk_lists
 from .pair_sums import BLOCKS_FROM_PARTICLES, empty_scratch, make_pair_sums, view_width
 from .tool_stencil import build_tool_stencil, empty_stencil, uses_tool_stencil
 from .schedule import (
-    FINISH, GATHER, REORDERED, PairSum, Primitive, all_passes, build_loop, rebuild_schedule,
+    REORDERED, PairSum, Primitive, all_passes, build_loop, finish, gather, rebuild_schedule,
     step_schedule,
 )
 
@@ -31,7 +31,8 @@ OPTS = dict(parallel=True, cache=False, error_model="numpy", boundscheck=False)
 STENCIL = ("sbeg", "send", "spartner", "scoef_a", "scoef_b", "snear2")
 PAIR_SUM_ARGS = ("items", "where", "s", "aux", "iv", "wbeg", "wend", "wlist", "mat", "num", "acc",
                  "views", "scratch", "scratch_j") + STENCIL
-PAIR_LOOP = Primitive("pair_loop")   # the CPU's walk of the pairs, timed as a pass of its own
+# the CPU's walks of the pairs, each timed as a pass of its own, by their terms
+PAIR_LOOPS = {"all": Primitive("pair_loop"), "kinematic": Primitive("pair_loop_kinematic")}
 
 
 @lru_cache(maxsize=None)
@@ -49,7 +50,7 @@ def make_cpu_kernels(options: PhysicsOptions):
 def _pass_loop(p, options):
     # the gather, the CPU's reference only, runs serially: the parallel loop's array analysis
     # takes the pair terms' tuples for shapes
-    parallel = p != GATHER
+    parallel = p not in (gather("all"), gather("kinematic"))
     loop = build_loop(p, "cpu", make_physics(options), {"prange": prange if parallel else range})
     return keyed(njit(**dict(OPTS, parallel=parallel))(loop), f"cpu.{p.name}", options)
 
@@ -102,7 +103,8 @@ class CpuEngine:
             # chosen at the first batch and kept when cases leave it: a smaller batch would
             # otherwise compile the other walk mid-run for the same sums
             self.blocks = state.n >= BLOCKS_FROM_PARTICLES
-        self.pair_sums = make_pair_sums(self.options, self.blocks)
+        self.pair_sums = {item.terms: make_pair_sums(self.options, self.blocks, item.terms)
+                          for item in self.schedule if isinstance(item, PairSum)}
         n, g = state.n, self.lists.grid
         self.arrays = dict(
             start=np.zeros(g.cells_per_case * g.n_cases + 1, dtype=np.int64),
@@ -134,10 +136,10 @@ class CpuEngine:
     def _run(self, item, state, dt, t):
         if isinstance(item, PairSum):   # its parts are timed on their own
             if self.gather:
-                self._run(GATHER, state, dt, t)
+                self._run(gather(item.terms), state, dt, t)
             else:
-                self._run(PAIR_LOOP, state, dt, t)
-                self._run(FINISH, state, dt, t)
+                self._run(PAIR_LOOPS[item.terms], state, dt, t)
+                self._run(finish(item.terms), state, dt, t)
             return
         t0 = time.perf_counter() if self.pass_time is not None else None
         if isinstance(item, Primitive):
@@ -154,11 +156,16 @@ class CpuEngine:
 
     def pair_loop(self, state, dt, t):
         """Each pair once, into the sums acc (engine.pair_sums); rates_finish_i takes them."""
-        self.pair_sums(*self._args(state, PAIR_SUM_ARGS, dt, t))
+        self.pair_sums["all"](*self._args(state, PAIR_SUM_ARGS, dt, t))
+
+    def pair_loop_kinematic(self, state, dt, t):
+        """The symplectic Euler scheme's second walk: the kinematic terms alone."""
+        self.pair_sums["kinematic"](*self._args(state, PAIR_SUM_ARGS, dt, t))
 
     def step(self, state, dt, t=0.0):
-        """One midpoint predictor–corrector step from t to t + dt of every case in the batch,
-        then the tool contact at t + dt (its forces act in the next step)."""
+        """One step from t to t + dt of every case in the batch (the midpoint predictor–corrector
+        or the symplectic Euler scheme), then the tool contact at t + dt (its forces act in the
+        next step)."""
         for item in self.schedule:
             self._run(item, state, dt, t)
 

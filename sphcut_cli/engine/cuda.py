@@ -13,7 +13,7 @@ from ..errors import DeviceFailure, Unavailable
 from ..physics.build import PhysicsOptions
 from ..physics.layout import PID
 from .neighbour_lists import NeighbourLists
-from .schedule import GATHER, REORDERED, PairSum, Primitive, rebuild_schedule, step_schedule
+from .schedule import REORDERED, PairSum, Primitive, gather, rebuild_schedule, step_schedule
 
 BLOCK = 128
 COPIED = ("s", "s0", "d", "aux", "cont", "iv", "mat", "num", "tool", "friction")
@@ -92,14 +92,15 @@ class CudaEngine:
         self.no_drift = np.zeros(1)
 
     def step(self, state, dt, t=0.0):
-        """One predictor–corrector step of every case, then the contact at t + dt (as the CPU)."""
+        """One step of every case (the case's integrator), then the contact at t + dt (as the
+        CPU)."""
         with device_errors(f"a step at t = {t:.6g} s", state.n):
             for item in self.schedule:
                 self._run(item, dt, t)
 
     def _run(self, item, dt, t):
         if isinstance(item, PairSum):   # a thread per particle over its whole list
-            item = GATHER
+            item = gather(item.terms)
         if isinstance(item, Primitive):
             getattr(self, item.name)(dt, t)
             return

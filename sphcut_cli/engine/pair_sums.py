@@ -16,7 +16,7 @@ from numba import njit, prange
 
 from ..physics.build import PhysicsOptions, make_physics, rates_build
 from ..physics.layout import FLAGS, RESTING, SUM_MIN_R2, X, Y
-from ..physics.rates import THERMAL_VIEW
+from ..physics.rates import KINEMATIC_VIEW, THERMAL_VIEW
 from .compile_cache import keyed
 from .tool_stencil import make_apply
 
@@ -68,7 +68,7 @@ def view_width(options):
     return VIEW_FIELDS if options.gradient_correction else 17
 
 
-def make_pair_sums(options: PhysicsOptions, blocks=True):
+def make_pair_sums(options: PhysicsOptions, blocks=True, terms="all"):
     """The compiled pair loop of one physics build: pair_sums(items, where, s, aux, iv, wbeg,
     wend, wlist, mat, num, acc, views, scratch, scratch_j, *stencil) adds every pair of the walk
     lists closer than 2h, and the tool's pairs from its stencil (engine.tool_stencil), into acc
@@ -77,17 +77,25 @@ def make_pair_sums(options: PhysicsOptions, blocks=True):
 
     blocks: the pairs 32 at a time (vectorised; some 30 s more compilation), else one at a time;
     the sums are the same bit for bit. Builds that agree on the rates' fields
-    (physics.build.rates_build) share the loop."""
-    return _make_pair_sums(rates_build(options), blocks)
+    (physics.build.rates_build) share the loop. terms "kinematic": the velocity gradient and
+    the XSPH velocity alone (physics.rates.make_rates_i), no pair of a thermal-only particle and
+    no tool stencil."""
+    return _make_pair_sums(rates_build(options), blocks, terms)
 
 
 @lru_cache(maxsize=None)
-def _make_pair_sums(options, blocks):
+def _make_pair_sums(options, blocks, terms):
     ph = make_physics(options)
     F = ph.F
-    pair_constants, pair_view, pair_offset, pair_increments = (
-        ph.pair_constants, ph.pair_view, ph.pair_offset, ph.pair_increments)
+    KIN = terms == "kinematic"
+    pair_constants, pair_view, pair_offset = ph.pair_constants, ph.pair_view, ph.pair_offset
+    pair_increments = ph.pair_increments_kinematic if KIN else ph.pair_increments
     CORRECT = options.gradient_correction
+    # the view entries a mechanical pair's block reads of the neighbour
+    NEIGHBOUR_VIEW = (KINEMATIC_VIEW + tuple(range(17, VIEW_FIELDS)) if CORRECT else
+                      KINEMATIC_VIEW) if KIN else tuple(range(2, view_width(options)))
+    # the sums a pair adds to its particles: L and the XSPH velocity alone where kinematic
+    ADDED = (0, 1, 2, 3, 6, 7) if KIN else tuple(range(11))
     VW = view_width(options)
     zero, four = F(0.0), F(4.0)
     B = BLOCK
@@ -214,6 +222,8 @@ def _make_pair_sums(options, blocks):
         # particle's pairs carry heat alone; Gray's usual exponent gives f⁴ by two
         # multiplications, not a pow() call that would keep the loop from being vectorised
         lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work = sums
+        if KIN and not a[16]:   # a thermal-only particle has no kinematic terms
+            return sums
         if not a[16]:
             thermal_block(a, buf, whole_vectors(nm), pc)
             o = (ROW_OUT + 8) * B
@@ -234,17 +244,20 @@ def _make_pair_sums(options, blocks):
             lxy += buf[U(o + B)]
             lyx += buf[U(o + 2 * B)]
             lyy += buf[U(o + 3 * B)]
-            ax += buf[U(o + 4 * B)]
-            ay += buf[U(o + 5 * B)]
             xsx += buf[U(o + 6 * B)]
             xsy += buf[U(o + 7 * B)]
-            heat += buf[U(o + 8 * B)]
-            visc += buf[U(o + 9 * B)]
-            work += buf[U(o + 10 * B)]
+            if not KIN:
+                ax += buf[U(o + 4 * B)]
+                ay += buf[U(o + 5 * B)]
+                heat += buf[U(o + 8 * B)]
+                visc += buf[U(o + 9 * B)]
+                work += buf[U(o + 10 * B)]
             j = U(jb[U(m)])
-            for f in range(11):
+            for f in ADDED:
                 acc[U(c), j, U(f)] += buf[U(o + (11 + f) * B)]
-            acc[U(c), j, SUM_MIN_R2] = min(acc[U(c), j, SUM_MIN_R2], buf[U(ROW_R2 * B + m)])
+            if not KIN:
+                acc[U(c), j, SUM_MIN_R2] = min(acc[U(c), j, SUM_MIN_R2],
+                                               buf[U(ROW_R2 * B + m)])
         return lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work
 
     @njit(inline="always", cache=False)
@@ -268,10 +281,12 @@ def _make_pair_sums(options, blocks):
         neighbour's, in list order, as one pair at a time adds them."""
         a = load_view(views, i * VW, 1)
         if a[16]:
-            for m in range(nm):   # all but the position, which the pair reads as dx, dy
+            for m in range(nm):   # not the position, which the pair reads as dx, dy
                 o = jb[U(m)] * VW
-                for f in range(2, VW):
+                for f in NEIGHBOUR_VIEW:
                     buf[U(f * B + m)] = views[U(o + f)]
+        elif KIN:
+            return
         else:
             for m in range(nm):
                 o = jb[U(m)] * VW
@@ -290,6 +305,8 @@ def _make_pair_sums(options, blocks):
         r2max = pc[2]
         for pid in range(first, end_id):
             i = where[pid]
+            if KIN and views[U(i * VW + 16)] < 0.5:   # thermal-only: no kinematic terms
+                continue
             xi, yi = s[X, i], s[Y, i]
             k, end = wbeg[pid], wend[pid]
             mind2 = acc[c, i, SUM_MIN_R2]
@@ -326,8 +343,9 @@ def _make_pair_sums(options, blocks):
             c, first, end_id = items[item, 0], items[item, 1], items[item, 2]
             walk_chunk(c, first, end_id, where, s, iv, wbeg, wend, wlist, views, pc, acc,
                        scratch[item], scratch_j[item])
-            tool_stencil(c, first, end_id, where, s, acc, sbeg, send, spartner, scoef_a,
-                         scoef_b, snear2)
+            if not KIN:
+                tool_stencil(c, first, end_id, where, s, acc, sbeg, send, spartner, scoef_a,
+                             scoef_b, snear2)
 
     @njit(cache=False, error_model="numpy", boundscheck=False)
     def walk_pairs(c, first, end_id, where, s, aux, iv, wbeg, wend, wlist, mat, pc, acc):
@@ -341,6 +359,8 @@ def _make_pair_sums(options, blocks):
             lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work = sums_of(acc, c, i)
             mind2 = acc[c, i, SUM_MIN_R2]
             resting = (iv[FLAGS, i] & RESTING) != 0
+            if KIN and not a[16]:   # thermal-only: no kinematic terms
+                continue
             for k in range(wbeg[pid], wend[pid]):
                 j = wlist[k]
                 dx, dy, r2 = pair_offset(xi, yi, s, j)
@@ -352,21 +372,23 @@ def _make_pair_sums(options, blocks):
                 lxy += to_i[1]
                 lyx += to_i[2]
                 lyy += to_i[3]
-                ax += to_i[4]
-                ay += to_i[5]
                 xsx += to_i[6]
                 xsy += to_i[7]
-                heat += to_i[8]
-                visc += to_i[9]
-                work += to_i[10]
                 acc[c, j, 0] += to_j[0]
                 acc[c, j, 1] += to_j[1]
                 acc[c, j, 2] += to_j[2]
                 acc[c, j, 3] += to_j[3]
-                acc[c, j, 4] += to_j[4]
-                acc[c, j, 5] += to_j[5]
                 acc[c, j, 6] += to_j[6]
                 acc[c, j, 7] += to_j[7]
+                if KIN:
+                    continue
+                ax += to_i[4]
+                ay += to_i[5]
+                heat += to_i[8]
+                visc += to_i[9]
+                work += to_i[10]
+                acc[c, j, 4] += to_j[4]
+                acc[c, j, 5] += to_j[5]
                 acc[c, j, 8] += to_j[8]
                 acc[c, j, 9] += to_j[9]
                 acc[c, j, 10] += to_j[10]
@@ -382,9 +404,11 @@ def _make_pair_sums(options, blocks):
         for item in prange(items.shape[0]):
             c, first, end_id = items[item, 0], items[item, 1], items[item, 2]
             walk_pairs(c, first, end_id, where, s, aux, iv, wbeg, wend, wlist, mat, pc, acc)
-            tool_stencil(c, first, end_id, where, s, acc, sbeg, send, spartner, scoef_a,
-                         scoef_b, snear2)
+            if not KIN:
+                tool_stencil(c, first, end_id, where, s, acc, sbeg, send, spartner, scoef_a,
+                             scoef_b, snear2)
 
+    form = ".kinematic" if KIN else ""
     if blocks:
-        return keyed(pair_sums_in_blocks, "pair_sums.blocks", options)
-    return keyed(pair_sums_one_at_a_time, "pair_sums.one_at_a_time", options)
+        return keyed(pair_sums_in_blocks, "pair_sums.blocks" + form, options)
+    return keyed(pair_sums_one_at_a_time, "pair_sums.one_at_a_time" + form, options)

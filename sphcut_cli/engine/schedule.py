@@ -18,6 +18,11 @@ One step, t → t + dt:
     image_reactions               (a clamp held by images)
     correct                       yⁿ⁺¹, the return mapping, then the tool contact at t + dt
 
+The symplectic Euler scheme (options.integrator) saves yⁿ in the predictor without advancing it,
+takes the rates there, kicks the velocity (kick: vⁿ⁺¹ = vⁿ + dt a), takes the kinematic rates
+(dr/dt, dρ/dt, dS/dt) again at the new velocity (image_velocities, rates_kinematic) and corrects
+from those.
+
 The rebuild is due on the first step and whenever a particle's predicted position has drifted
 more than half the skin from where it was when the lists were built (physics.stencil).
 """
@@ -31,7 +36,10 @@ BODY_ARGS = {
     "image_velocity_i": ("s", "iv", "where"),
     "rates_i": ("s", "aux", "cont", "iv", "nstart", "nlist", "mat", "num", "d"),
     "rates_finish_i": ("acc", "s", "aux", "cont", "iv", "mat", "d"),
+    "rates_kinematic_i": ("s", "aux", "cont", "iv", "nstart", "nlist", "mat", "num", "d"),
+    "rates_finish_kinematic_i": ("acc", "s", "aux", "cont", "iv", "mat", "d"),
     "image_reaction_i": ("s", "d", "aux", "iv", "where"),
+    "kick_i": ("s", "s0", "d", "iv", "dt"),
     "correct_i": ("s", "s0", "d", "iv", "mat", "num", "dt"),
     "contact_i": ("s", "s0", "cont", "iv", "mat", "tool", "friction", "t_end", "dt"),
     "index_by_id_i": ("iv", "where"),
@@ -70,15 +78,29 @@ class Primitive(NamedTuple):
 
 
 class PairSum(NamedTuple):
-    """The one neighbour loop. Its pair terms are the shared physics (physics.rates); how they
-    are summed is each engine's own: CUDA runs GATHER (a thread per particle over its whole list,
-    every pair evaluated from both sides, no thread writing another's rates); the CPU evaluates
-    each pair once and adds it to both particles (engine.pair_sums), then runs FINISH."""
+    """A neighbour loop. Its pair terms are the shared physics (physics.rates); how they are
+    summed is each engine's own: CUDA runs gather(terms) (a thread per particle over its whole
+    list, every pair evaluated from both sides, no thread writing another's rates); the CPU
+    evaluates each pair once and adds it to both particles (engine.pair_sums), then runs
+    finish(terms). terms: "all", or "kinematic" (physics.rates.make_rates_i)."""
     name: str
+    terms: str = "all"
 
 
 GATHER = Pass("rates", ("rates_i",))
 FINISH = Pass("rates_finish", ("rates_finish_i",))
+KINEMATIC_GATHER = Pass("rates_kinematic", ("rates_kinematic_i",))
+KINEMATIC_FINISH = Pass("rates_finish_kinematic", ("rates_finish_kinematic_i",))
+
+
+def gather(terms):
+    """The gather pass of a PairSum's terms."""
+    return KINEMATIC_GATHER if terms == "kinematic" else GATHER
+
+
+def finish(terms):
+    """The CPU's pass that takes a PairSum's sums into rates."""
+    return KINEMATIC_FINISH if terms == "kinematic" else FINISH
 
 
 def rebuild_schedule(options):
@@ -102,6 +124,11 @@ def step_schedule(options):
     steps.append(PairSum("rates"))
     if options.image_ghosts:
         steps.append(Pass("image_reactions", ("image_reaction_i",)))
+    if options.integrator == "symplectic_euler":
+        steps.append(Pass("kick", ("kick_i",)))
+        if options.image_ghosts:   # the images follow their partners' new velocities
+            steps.append(Pass("image_velocities", ("image_velocity_i",)))
+        steps.append(PairSum("rates_kinematic", "kinematic"))
     steps.append(Pass("correct", ("correct_i", "contact_i") if options.contact else
                       ("correct_i",)))
     return tuple(steps)
@@ -110,8 +137,11 @@ def step_schedule(options):
 def all_passes(options, kind):
     """Every Pass the engine of this kind ("cpu" or "cuda") compiles for these options, by
     name (the CPU can run the gather too: the reference its pair sums are tested against)."""
-    pair = (GATHER, FINISH) if kind == "cpu" else (GATHER,)
-    return {p.name: p for p in step_schedule(options) + rebuild_schedule(options) + pair
+    steps = step_schedule(options)
+    terms = [p.terms for p in steps if isinstance(p, PairSum)]
+    pair = tuple(gather(t) for t in terms) + (
+        tuple(finish(t) for t in terms) if kind == "cpu" else ())
+    return {p.name: p for p in steps + rebuild_schedule(options) + pair
             if isinstance(p, Pass)}
 
 

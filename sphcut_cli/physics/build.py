@@ -42,6 +42,10 @@ class PhysicsOptions:
     # the radial return's norm: "correct", or "reference_solver" (a reproduction switch, wrong in
     # shear: the paper's solver drops the factor 2 on Sxy², method.md §2)
     return_norm: str = "correct"
+    # the time integration (physics.integration): "predictor_corrector", the midpoint scheme with
+    # one rate evaluation a step, or "symplectic_euler": the velocity from the stress at tⁿ, then
+    # the positions, density, stress and temperature from the new velocity (two evaluations)
+    integrator: str = "predictor_corrector"
 
 
 # the fields of a build that the pair rates read (physics.rates.make_rates_i); the return, the
@@ -52,7 +56,7 @@ RATES_FIELDS = ("precision", "mechanics", "conduction", "artificial_stress", "gr
 # the precision or only the rates' fields
 NO_FIELDS = ("index_by_id_i", "count_neighbours_i", "fill_neighbours_i", "mark_reference_i")
 PRECISION_ONLY = ("moments_i",)
-RATES_ONLY = ("rates_i", "rates_finish_i")
+RATES_ONLY = ("rates_i", "rates_finish_i", "rates_kinematic_i", "rates_finish_kinematic_i")
 
 
 def rates_build(options):
@@ -97,8 +101,9 @@ def make_scalar_physics(precision="float64", return_norm="correct"):
 @lru_cache(maxsize=None)
 def make_physics(options: PhysicsOptions):
     """Scalar physics plus the per-particle bodies (moments_i, ghost_i, image_velocity_i,
-    image_reaction_i, rates_i and rates_finish_i with the pair functions, predict_i, correct_i,
-    contact_i, and the neighbour list's).
+    image_reaction_i, rates_i and rates_finish_i with the pair functions and their kinematic
+    forms, predict_i, kick_i,
+    correct_i, contact_i, and the neighbour list's).
 
     options.precision is the precision of the pair arithmetic in rates_i only; the integration,
     the return mapping and the contact (accumulated state) are float64 always.
@@ -114,10 +119,13 @@ def make_physics(options: PhysicsOptions):
     ns.options = options
     (ns.rates_i, ns.rates_finish_i, ns.pair_constants, ns.pair_view, ns.pair_offset,
      ns.pair_increments) = make_rates_i(make_scalar_physics(options.precision), options)
+    (ns.rates_kinematic_i, ns.rates_finish_kinematic_i, _, _, _,
+     ns.pair_increments_kinematic) = make_rates_i(make_scalar_physics(options.precision),
+                                                  options, "kinematic")
     ns.moments_i = make_moments_i(make_scalar_physics(options.precision))
     ns.ghost_i = make_ghost_i(ns)
     ns.image_velocity_i, ns.image_reaction_i = make_image_i(ns)
-    ns.predict_i, ns.correct_i = make_update_i(ns, options)
+    ns.predict_i, ns.kick_i, ns.correct_i = make_update_i(ns, options)
     ns.contact_i = make_contact_i(ns)
     (ns.count_neighbours_i, ns.fill_neighbours_i, ns.mark_reference_i,
      ns.index_by_id_i) = (count_neighbours_i, fill_neighbours_i, mark_reference_i, index_by_id_i)

@@ -1,16 +1,21 @@
-"""Per-particle time-integration bodies: predictor (with the EOS and artificial stress) and corrector
-(with the Johnson–Cook return and plastic heat). Midpoint predictor–corrector, one rate evaluation
-per step: y½ = yⁿ + ½dt ẏ(prev), ẏ = f(y½), yⁿ⁺¹ = yⁿ + dt ẏ.
+"""Per-particle time-integration bodies: predictor (with the EOS and artificial stress), kick and
+corrector (with the Johnson–Cook return and plastic heat), for one of two schemes (method.md §6):
+
+- the midpoint predictor–corrector, one rate evaluation per step: y½ = yⁿ + ½dt ẏ(prev),
+  ẏ = f(y½), yⁿ⁺¹ = yⁿ + dt ẏ;
+- the symplectic Euler scheme, two: vⁿ⁺¹ = vⁿ + dt a(yⁿ) (the kick), then the positions, density,
+  stress and temperature yⁿ⁺¹ = yⁿ + dt ẏ(xⁿ, vⁿ⁺¹, Sⁿ, …); stable to ω dt < 2 undamped, where
+  the predictor–corrector leaves its fastest modes to the artificial viscosity.
 """
 import math
 
 from numba import njit
 
 from .layout import (
-    C, EPS, EPSDOT, FIXED_TEMPERATURE, FLAGS, M, MAT, MAT_A, MAT_B, MAT_C, MAT_CHI, MAT_CP,
-    MAT_EPS0, MAT_G, MAT_K, MAT_MJC, MAT_NJC, MAT_PLASTIC, MAT_RHO0, MAT_TM, MAT_TR,
+    C, DVX, DVY, EPS, EPSDOT, FIXED_TEMPERATURE, FLAGS, M, MAT, MAT_A, MAT_B, MAT_C, MAT_CHI,
+    MAT_CP, MAT_EPS0, MAT_G, MAT_K, MAT_MJC, MAT_NJC, MAT_PLASTIC, MAT_RHO0, MAT_TM, MAT_TR,
     N_INTEGRATED, TXX, TXY, TYY, VOL, P, RETURN_MAPPING_FAILED, RHO, RXX, RXY, RYY,
-    QHELD, RESTING, STATUS, SXX, SXY, SYY, SZZ, T, WPL, WAS, WRET, WVISC, DWAS, DWVISC,
+    QHELD, RESTING, STATUS, SXX, SXY, SYY, SZZ, T, VX, VY, WPL, WAS, WRET, WVISC, DWAS, DWVISC,
 )
 
 
@@ -23,19 +28,22 @@ def make_update_i(ph, options):
     plastic_heating = ph.plastic_heating
     deviator_norm = ph.deviator_norm
     AS, PLASTIC, MECH = options.artificial_stress, options.plasticity, options.mechanics
+    SYMPLECTIC = options.integrator == "symplectic_euler"
 
     @njit(inline="always", cache=True)
     def predict_i(i, s, s0, d, aux, iv, mat, num, dt):
         """method.md §1: midpoint predictor y½ = yⁿ + ½dt ẏ, then p (linear EOS), c and artificial stress R at y½.
 
         s: state, s0: saved yⁿ, d: last rates, aux: out (p, c, R, and the pair terms V = m/ρ,
-        (S − p I)/ρ²) [SI]; dt [s]. A particle kept at rest (layout.RESTING) is not advanced; its
-        pair terms are what its neighbours read.
+        (S − p I)/ρ²) [SI]; dt [s]. The symplectic Euler scheme saves yⁿ and takes them at yⁿ.
+        A particle kept at rest (layout.RESTING) is not advanced; its pair terms are what its
+        neighbours read.
         """
         if not iv[FLAGS, i] & RESTING:
             for f in range(N_INTEGRATED):
                 s0[f, i] = s[f, i]
-                s[f, i] += half * dt * d[f, i]
+                if not SYMPLECTIC:
+                    s[f, i] += half * dt * d[f, i]
             if iv[FLAGS, i] & FIXED_TEMPERATURE:
                 s[T, i] = s0[T, i]
         m = iv[MAT, i]
@@ -58,10 +66,23 @@ def make_update_i(ph, options):
         aux[TYY, i] = (s[SYY, i] - p) * ri2
 
     @njit(inline="always", cache=True)
+    def kick_i(i, s, s0, d, iv, dt):
+        """method.md §6: the symplectic Euler kick vⁿ⁺¹ = vⁿ + dt a(yⁿ), from the rates at yⁿ.
+
+        s: state (out), s0: saved yⁿ, d: rates at yⁿ [SI]; dt [s]. A particle kept at rest
+        (layout.RESTING) is left as it is.
+        """
+        if iv[FLAGS, i] & RESTING:
+            return
+        s[VX, i] = s0[VX, i] + dt * d[DVX, i]
+        s[VY, i] = s0[VY, i] + dt * d[DVY, i]
+
+    @njit(inline="always", cache=True)
     def correct_i(i, s, s0, d, iv, mat, num, dt):
         """method.md §1: corrector yⁿ⁺¹ = yⁿ + dt ẏ½, then Eq. (8) radial return and Eq. (7) plastic heat.
 
-        s: state (out), s0: saved yⁿ, d: rates at y½ [SI]; dt [s]. A return that does not converge
+        s: state (out), s0: saved yⁿ, d: rates at y½ [SI]; dt [s]. In the symplectic Euler
+        scheme d are the rates at (xⁿ, vⁿ⁺¹, Sⁿ, …) and the velocity is the kick's. A return that does not converge
         sets RETURN_MAPPING_FAILED in iv[STATUS, i] (reported by the health check). A held
         (fixed-temperature) particle keeps its T and books the heat it took in s[QHELD]. A
         particle kept at rest (layout.RESTING) is left as it is.
@@ -69,7 +90,8 @@ def make_update_i(ph, options):
         if iv[FLAGS, i] & RESTING:
             return
         for f in range(N_INTEGRATED):
-            s[f, i] = s0[f, i] + dt * d[f, i]
+            if not (SYMPLECTIC and (f == VX or f == VY)):
+                s[f, i] = s0[f, i] + dt * d[f, i]
         s[WVISC, i] += dt * d[DWVISC, i]
         s[WAS, i] += dt * d[DWAS, i]
         m = iv[MAT, i]
@@ -105,4 +127,4 @@ def make_update_i(ph, options):
         else:
             s[T, i] += dT
 
-    return predict_i, correct_i
+    return predict_i, kick_i, correct_i

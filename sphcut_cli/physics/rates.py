@@ -25,9 +25,16 @@ from .layout import (
 THERMAL_VIEW = (4, 5, 7, 15)
 
 
-def make_rates_i(ph, options):
+# the entries of a pair_view that the kinematic terms read of a neighbour (v, ρ, m, V, whether
+# it carries stress; the corrected gradient's rows after them where the build has it)
+KINEMATIC_VIEW = (2, 3, 4, 6, 7, 16)
+
+
+def make_rates_i(ph, options, terms="all"):
     """(rates_i, rates_finish_i, pair_constants, pair_view, pair_offset, pair_increments) for one
-    build."""
+    build. terms "kinematic": the velocity gradient and the XSPH velocity alone (the symplectic
+    Euler scheme's second evaluation), and rates_from_sums writes only the rates they give
+    (dr/dt, dρ/dt, dS/dt), leaving the others of the first evaluation."""
     F = ph.F
     zero, half, one, four = F(0.0), F(0.5), F(1.0), F(4.0)
     big = F(1e30)
@@ -41,6 +48,7 @@ def make_rates_i(ph, options):
     GHOSTS = options.mirror_ghosts   # conduction reads aux[TCOND] (set by ghost_i), else s[T]
     IMAGES = options.image_ghosts    # a clamp held by images: its particles carry no stress
     BOOKS = options.energy_books
+    KINEMATIC = terms == "kinematic"
 
     @njit(inline="always", cache=True)
     def pair_constants(num):
@@ -102,7 +110,7 @@ def make_rates_i(ph, options):
         gx = dw * dx       # ∇_a W_ab
         gy = dw * dy
         heat_a = heat_b = zero
-        if COND:
+        if COND and not KINEMATIC:
             k_ab = pair_conductivity(k_a, k_b)
             rg = dx * gx + dy * gy
             heat_a = pair_heat_flux(k_ab, T_a, T_b, rg, V_b, inv_den)
@@ -129,35 +137,39 @@ def make_rates_i(ph, options):
             # a's velocity gradient on ĝ_ab, b's on ĝ_ba: (v_a − v_b) ⊗ ĝ_ba = dv ⊗ (−ĝ_ba)
             lxx, lxy, lyx, lyy = dvx * gax, dvx * gay, dvy * gax, dvy * gay
             jxx, jxy, jyx, jyy = dvx * gbx, dvx * gby, dvy * gbx, dvy * gby
-            pij = artificial_viscosity(-(dvx * dx + dvy * dy), inv_den, h, c_a, c_b,
-                                       inv_rho_bar, alpha, beta)
-            if BOOKS:
-                visc = pij * (dvx * gx + dvy * gy)
-            fn = as_weight(w, inv_w_dx, as_n) if AS else zero
-            if CORRECT:
-                # the artificial stress, a stress, on each side's own gradient too
-                uxx_a, uxy_a, uyy_a = txx_a + fn * rxx_a, txy_a + fn * rxy_a, tyy_a + fn * ryy_a
-                uxx_b, uxy_b, uyy_b = txx_b + fn * rxx_b, txy_b + fn * rxy_b, tyy_b + fn * ryy_b
-                if AS and BOOKS:
-                    work = fn * ((rxx_a * gax + rxy_a * gay + rxx_b * gbx + rxy_b * gby) * dvx
-                                 + (rxy_a * gax + ryy_a * gay + rxy_b * gbx + ryy_b * gby) * dvy)
-                ax = uxx_a * gax + uxy_a * gay + uxx_b * gbx + uxy_b * gby - pij * gx
-                ay = uxy_a * gax + uyy_a * gay + uxy_b * gbx + uyy_b * gby - pij * gy
-            else:
-                sxx = txx_a + txx_b - pij
-                sxy = txy_a + txy_b
-                syy = tyy_a + tyy_b - pij
-                if AS:
-                    qxx = fn * (rxx_a + rxx_b)
-                    qxy = fn * (rxy_a + rxy_b)
-                    qyy = fn * (ryy_a + ryy_b)
-                    sxx += qxx
-                    sxy += qxy
-                    syy += qyy
-                    if BOOKS:
-                        work = (qxx * gx + qxy * gy) * dvx + (qxy * gx + qyy * gy) * dvy
-                ax = sxx * gx + sxy * gy
-                ay = sxy * gx + syy * gy
+            pij = zero if KINEMATIC else artificial_viscosity(
+                -(dvx * dx + dvy * dy), inv_den, h, c_a, c_b, inv_rho_bar, alpha, beta)
+            if not KINEMATIC:   # the first evaluation's terms
+                if BOOKS:
+                    visc = pij * (dvx * gx + dvy * gy)
+                fn = as_weight(w, inv_w_dx, as_n) if AS else zero
+                if CORRECT:
+                    # the artificial stress, a stress, on each side's own gradient too
+                    uxx_a, uxy_a = txx_a + fn * rxx_a, txy_a + fn * rxy_a
+                    uyy_a = tyy_a + fn * ryy_a
+                    uxx_b, uxy_b = txx_b + fn * rxx_b, txy_b + fn * rxy_b
+                    uyy_b = tyy_b + fn * ryy_b
+                    if AS and BOOKS:
+                        work = fn * (
+                            (rxx_a * gax + rxy_a * gay + rxx_b * gbx + rxy_b * gby) * dvx
+                            + (rxy_a * gax + ryy_a * gay + rxy_b * gbx + ryy_b * gby) * dvy)
+                    ax = uxx_a * gax + uxy_a * gay + uxx_b * gbx + uxy_b * gby - pij * gx
+                    ay = uxy_a * gax + uyy_a * gay + uxy_b * gbx + uyy_b * gby - pij * gy
+                else:
+                    sxx = txx_a + txx_b - pij
+                    sxy = txy_a + txy_b
+                    syy = tyy_a + tyy_b - pij
+                    if AS:
+                        qxx = fn * (rxx_a + rxx_b)
+                        qxy = fn * (rxy_a + rxy_b)
+                        qyy = fn * (ryy_a + ryy_b)
+                        sxx += qxx
+                        sxy += qxy
+                        syy += qyy
+                        if BOOKS:
+                            work = (qxx * gx + qxy * gy) * dvx + (qxy * gx + qyy * gy) * dvy
+                    ax = sxx * gx + sxy * gy
+                    ay = sxy * gx + syy * gy
             xw_a = xsph_weight(m_b, w, xsph, inv_rho_bar)
             xw_b = xsph_weight(m_a, w, xsph, inv_rho_bar)
             xsx, xsy, xbx, xby = xw_a * dvx, xw_a * dvy, -xw_b * dvx, -xw_b * dvy
@@ -172,30 +184,35 @@ def make_rates_i(ph, options):
                         s, aux, cont, iv, mat, d):
         """Eqs. (13)–(16) of particle i from its pair sums (pair_increments): dρ/dt, dv/dt with
         the contact force, dr/dt (XSPH), dS/dt (Jaumann), dT/dt, and its half of its pairs'
-        viscous dissipation and artificial-stress power, −½ m_i Σ_j a_ij·(v_j − v_i) [SI]. A
-        particle kept at rest (layout.RESTING) has no rates, and no neighbour distance taken."""
+        viscous dissipation and artificial-stress power, −½ m_i Σ_j a_ij·(v_j − v_i) [SI]
+        (terms "kinematic": dr/dt, dρ/dt and dS/dt alone). A particle kept at rest
+        (layout.RESTING) has no rates, and no neighbour distance taken."""
         flags = iv[FLAGS, i]
         if flags & RESTING:
-            aux[MINDIST, i] = math.sqrt(big)
-            for f in range(N_RATES):
-                d[f, i] = zero
+            if not KINEMATIC:
+                aux[MINDIST, i] = math.sqrt(big)
+                for f in range(N_RATES):
+                    d[f, i] = zero
             return
-        aux[MINDIST, i] = math.sqrt(mind2)
-        if flags & IMAGE_GHOST:   # its partner takes this over (ghosts.image_reaction_i)
-            aux[GAX, i] = ax
-            aux[GAY, i] = ay
+        if not KINEMATIC:
+            aux[MINDIST, i] = math.sqrt(mind2)
+            if flags & IMAGE_GHOST:   # its partner takes this over (ghosts.image_reaction_i)
+                aux[GAX, i] = ax
+                aux[GAY, i] = ay
         vxi, vyi = s[VX, i], s[VY, i]
         if flags & FIXED_VELOCITY:
             d[DX, i] = zero
             d[DY, i] = zero
-            d[DVX, i] = zero
-            d[DVY, i] = zero
+            if not KINEMATIC:
+                d[DVX, i] = zero
+                d[DVY, i] = zero
         else:
             mass_i = s[M, i]
             d[DX, i] = vxi + xsx
             d[DY, i] = vyi + xsy
-            d[DVX, i] = ax + (cont[FNX, i] + cont[FTX, i]) / mass_i
-            d[DVY, i] = ay + (cont[FNY, i] + cont[FTY, i]) / mass_i
+            if not KINEMATIC:
+                d[DVX, i] = ax + (cont[FNX, i] + cont[FTX, i]) / mass_i
+                d[DVY, i] = ay + (cont[FNY, i] + cont[FTY, i]) / mass_i
         mi = iv[MAT, i]
         rhoi = F(s[RHO, i])
         rigid = IMAGES and (flags & FIXED_VELOCITY) != 0   # the clamp: no strain energy
@@ -209,6 +226,8 @@ def make_rates_i(ph, options):
         d[DSXY, i] = dsxy
         d[DSYY, i] = dsyy
         d[DSZZ, i] = dszz
+        if KINEMATIC:
+            return
         d[DT, i] = heat / (rhoi * F(mat[mi, MAT_CP]))   # a held particle's: QHELD (correct_i)
         d[DWVISC, i] = -half * s[M, i] * visc   # v_ij = v_i − v_j = −(dvx, dvy)
         d[DWAS, i] = -half * s[M, i] * work_as

@@ -123,6 +123,7 @@ def build(case, points=None):
     num = numerics_record(case.numerics, dx)
     conduction = case.numerics.heat_conduction
     options = PhysicsOptions(precision=case.numerics.precision,
+                             integrator=case.numerics.integrator,
                              energy_books=case.numerics.energy_books, conduction=conduction,
                              plasticity=True,
                              **artificial_stress_options(case.numerics),

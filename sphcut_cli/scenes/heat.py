@@ -48,7 +48,8 @@ def build(case):
     ht = case.heat
     dx = ht.spacing_m
     num = numerics_record(case.numerics, dx)
-    options = PhysicsOptions(precision=case.numerics.precision, mechanics=False, conduction=True,
+    options = PhysicsOptions(precision=case.numerics.precision,
+                             integrator=case.numerics.integrator, mechanics=False, conduction=True,
                              plasticity=False, artificial_stress=False, mirror_ghosts=True)
     fixed = FIXED_VELOCITY
     pad = GHOST_LAYERS * dx

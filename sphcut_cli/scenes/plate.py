@@ -60,6 +60,7 @@ def build(case):
         mirror, ghost = face_images(x, y, dx, 2 * case.numerics.h_over_dx * dx)
         flags |= np.where(ghost, IMAGE_GHOST, np.where(mirror >= 0, IMAGE_PARTNER, 0))
     options = PhysicsOptions(precision=case.numerics.precision,
+                             integrator=case.numerics.integrator,
                              energy_books=case.numerics.energy_books, conduction=False,
                              plasticity=False,
                              **artificial_stress_options(case.numerics),

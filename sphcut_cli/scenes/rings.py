@@ -31,6 +31,7 @@ def build(case):
     mat = np.array([material_row(m.density_kg_m3, m.youngs_modulus_GPa * 1e9, m.poisson_ratio)])
     num = numerics_record(case.numerics, dx)
     options = PhysicsOptions(precision=case.numerics.precision,
+                             integrator=case.numerics.integrator,
                              energy_books=case.numerics.energy_books, conduction=False,
                              plasticity=False,
                              **artificial_stress_options(case.numerics),

@@ -33,7 +33,8 @@ def main(case_file, n_steps, *overrides):
               "in_contact": int((np.abs(states["cpu"].cont[0]) > 0).sum()),
               "plastic": int((states["cpu"].s[EPS] > 0).sum()),
               "resting": int(((states["cpu"].iv[FLAGS] & RESTING) != 0).sum()),
-              "return_norm": scene.options.return_norm}
+              "return_norm": scene.options.return_norm,
+              "integrator": scene.options.integrator}
     report.update(relative_differences(states["cpu"], states["cuda"]))
     print(json.dumps(report))
 
@@ -59,11 +60,13 @@ def heat_check(n_steps):
                       lambda st, sc: {"n_ghosts": int((st.iv[MIRROR] >= 0).sum())})
 
 
-def plate_check(n_steps):
+def plate_check(n_steps, *overrides):
     """The plate with its quadratic gradient correction (the moments kernel and the corrected
     momentum equation), shortened to a few columns."""
-    _validation_check("plate", ["plate.length_m=0.04", "plate.particles_over_thickness=6"],
-                      n_steps, lambda st, sc: {"corrected": bool(sc.options.gradient_correction)})
+    _validation_check("plate", ["plate.length_m=0.04", "plate.particles_over_thickness=6",
+                                *overrides], n_steps,
+                      lambda st, sc: {"corrected": bool(sc.options.gradient_correction),
+                                      "integrator": sc.options.integrator})
 
 
 def sort_check(seed=7):
@@ -111,6 +114,6 @@ if __name__ == "__main__":
     elif sys.argv[1] == "heat":
         heat_check(int(sys.argv[2]))
     elif sys.argv[1] == "plate":
-        plate_check(int(sys.argv[2]))
+        plate_check(int(sys.argv[2]), *sys.argv[3:])
     else:
         main(sys.argv[1], int(sys.argv[2]), *sys.argv[3:])

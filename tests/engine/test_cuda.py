@@ -21,7 +21,8 @@ BUILDS = {"cut-fp64": PhysicsOptions(contact=True),
           "elastic-plate": PhysicsOptions(conduction=False, plasticity=False,
                                           gradient_correction=True, image_ghosts=True,
                                           shifted_artificial_stress=True),
-          "heat-only": PhysicsOptions(mechanics=False, mirror_ghosts=True)}
+          "heat-only": PhysicsOptions(mechanics=False, mirror_ghosts=True),
+          "cut-symplectic-euler": PhysicsOptions(contact=True, integrator="symplectic_euler")}
 
 
 def test_numba_cuda_is_the_nvidia_package_not_numbas_deprecated_copy():
@@ -43,6 +44,8 @@ PTX_BUILDS = ("cut-fp64", "cut-fp32")
 def test_every_kernel_types_and_lowers(build):
     names = signatures(BUILDS[build])
     assert {"predict", "rates", "correct", "count_neighbours", "fill_neighbours"} <= set(names)
+    if BUILDS[build].integrator == "symplectic_euler":
+        assert {"kick", "rates_kinematic"} <= set(names)
     for name in names:
         type_check(BUILDS[build], name)
 
@@ -96,6 +99,17 @@ def test_simulated_cuda_engine_matches_the_cpu_engine_with_the_workpiece_resting
 def test_simulated_cuda_engine_matches_the_cpu_engine_on_the_corrected_plate():
     rep = _simulate("plate", "3")
     assert rep["corrected"] and rep["n_particles"] <= 200
+    for k in ("s", "d", "aux", "cont", "iv"):
+        assert rep[k] <= 1e-13, (k, rep[k])
+
+
+@pytest.mark.parametrize("scene", ["cut", "plate"])
+def test_simulated_cuda_engine_matches_the_cpu_engine_with_the_symplectic_euler_scheme(scene):
+    # the kick and the kinematic gather; on the plate the images' velocities after the kick
+    se = 'numerics.integrator="symplectic_euler"'
+    rep = _simulate(str(CASES / "ti6al4v-quick.toml"), "3", se) if scene == "cut" else \
+        _simulate("plate", "3", se)
+    assert rep["integrator"] == "symplectic_euler"
     for k in ("s", "d", "aux", "cont", "iv"):
         assert rep[k] <= 1e-13, (k, rep[k])
 
