@@ -25,6 +25,7 @@ sys.path.insert(0, str(ROOT))
 
 from sphcut_cli.bench.agreement import advance_copies, relative_differences  # noqa: E402
 from sphcut_cli.bench.speed import step_throughput  # noqa: E402
+from sphcut_cli.bench.suites import SYMPLECTIC_CUT  # noqa: E402
 from sphcut_cli.case.load import load_case  # noqa: E402
 from sphcut_cli.results.h5 import read_result  # noqa: E402
 from sphcut_cli.scenes import build_scene  # noqa: E402
@@ -117,6 +118,14 @@ def throughput(engine, smoke, seconds):
         rows.append(dict(label=label, **step_throughput(case, engine, points=grid,
                                                         min_seconds=seconds)))
         print(_row(rows[-1]), flush=True)
+    # the sweep's batch with the symplectic Euler scheme at its cut step (2.03× the
+    # predictor–corrector's): the full-cut column is what a sweep point takes
+    n_sweep = sizes['small' if smoke else '11k']
+    case = load_case(PAPER, [f"workpiece.particles_over_height={n_sweep}", *SYMPLECTIC_CUT])
+    grid = [(m, q) for m in case.sweep.mu0 for q in case.sweep.q]
+    rows.append(dict(label=("25x" + ("small" if smoke else "11k")) + "-se",
+                     **step_throughput(case, engine, points=grid, min_seconds=seconds)))
+    print(_row(rows[-1]), flush=True)
     case = load_case(PAPER, [f"workpiece.particles_over_height={sizes['small' if smoke else '11k']}"])
     rows.append(dict(label="cpu-reference", **step_throughput(case, "cpu", min_seconds=seconds)))
     print(_row(rows[-1]), flush=True)

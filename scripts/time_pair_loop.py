@@ -56,7 +56,7 @@ def main():
 
     def timed(items):
         call[0] = np.array(items, dtype=np.int64).reshape(-1, 3)
-        ts = call_times(eng.pair_sums, call, acc, args.calls)
+        ts = call_times(eng.pair_sums["all"], call, acc, args.calls)
         return 1e6 * np.min(ts), 1e6 * np.median(ts)
 
     items = eng.arrays["items"].copy()
@@ -98,7 +98,7 @@ def against(args, eng, st, scene, items):
     """This pair loop and the other file's, timed in turn (four rounds of --calls each), and
     their sums compared."""
     other = pair_sums_version(args.against, "_against")
-    loops = {"this": eng.pair_sums,
+    loops = {"this": eng.pair_sums["all"],
              "other": other.make_pair_sums(scene.options, st.n >= BLOCKS_FROM_PARTICLES)}
     acc = eng.arrays["acc"]
     sums, best = {}, {k: np.inf for k in loops}

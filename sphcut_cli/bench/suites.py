@@ -33,6 +33,10 @@ def _cut(label, cut_len, rows, *extra, **setting):
 
 
 REFERENCE_NORM = 'numerics.return_norm="reference_solver"'
+SYMPLECTIC = 'numerics.integrator="symplectic_euler"'
+# the symplectic Euler scheme on the cut: a step 2.03 times the predictor–corrector's, under
+# the 17-row cut's measured limit (1.45–1.6), the contact's spring kept (α_c × 2.03²)
+SYMPLECTIC_CUT = (SYMPLECTIC, "numerics.cfl=1.3", "numerics.contact_stiffness=0.411")
 
 
 def _accuracy(plate_n, plate_end, heat_dx, cut_len, cut_rows, ref_rows, wp_len,
@@ -43,6 +47,11 @@ def _accuracy(plate_n, plate_end, heat_dx, cut_len, cut_rows, ref_rows, wp_len,
                 dict(particles_over_thickness=n, gradient_correction=not extra))
             for n in plate_n
             for label, extra in (("", ()), (" classic", ("numerics.gradient_correction=false",)))]
+    runs += [Run("plate", f"plate n={n} symplectic Euler", PLATE,
+                 (f"plate.particles_over_thickness={n}", f"plate.end_time_s={plate_end}",
+                  SYMPLECTIC), dict(particles_over_thickness=n, gradient_correction=True,
+                                    integrator="symplectic_euler"))
+             for n in plate_n]
     runs += [Run("heat", f"heat dx={dx * 1e6:g}um", HEAT, (f"heat.spacing_m={dx}",),
                  dict(spacing_m=dx)) for dx in heat_dx]
     wp = f"workpiece.length_mm={wp_len}"
@@ -55,6 +64,8 @@ def _accuracy(plate_n, plate_end, heat_dx, cut_len, cut_rows, ref_rows, wp_len,
     runs += [
         _cut(f"cut rows={mid} fp32", cut_len, mid, wp, 'numerics.precision="float32"',
              precision="float32"),
+        _cut(f"cut rows={mid} symplectic Euler", cut_len, mid, wp, *SYMPLECTIC_CUT,
+             integrator="symplectic_euler"),
         _cut(f"cut rows={mid} mass x10", cut_len, mid, wp, "numerics.mass_scaling=10",
              mass_scaling=10),
         _cut(f"cut rows={mid} mass x100", cut_len, mid, wp, "numerics.mass_scaling=100",
@@ -115,7 +126,8 @@ SUITES = {
     "tiny": Suite(speed_rows=[13], speed_seconds=0.05,
                   accuracy=[r for r in _accuracy([6], 0.25, [20e-6], 0.02, [13], 17, 0.7)
                             if "fp32" not in r.label and "adiabatic" not in r.label
-                            and "x100" not in r.label and "tool" not in r.label],
+                            and "x100" not in r.label and "tool" not in r.label
+                            and "symplectic" not in r.label],
                   stability=[r for r in _stability(0.01, 0.02, 13, 0.7)
                              if r.group == "plate" and r.label in ("plate default",
                                                                    "plate cfl=1.0")]),

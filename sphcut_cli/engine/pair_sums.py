@@ -91,11 +91,11 @@ def _make_pair_sums(options, blocks, terms):
     pair_constants, pair_view, pair_offset = ph.pair_constants, ph.pair_view, ph.pair_offset
     pair_increments = ph.pair_increments_kinematic if KIN else ph.pair_increments
     CORRECT = options.gradient_correction
-    # the view entries a mechanical pair's block reads of the neighbour
-    NEIGHBOUR_VIEW = (KINEMATIC_VIEW + tuple(range(17, VIEW_FIELDS)) if CORRECT else
-                      KINEMATIC_VIEW) if KIN else tuple(range(2, view_width(options)))
-    # the sums a pair adds to its particles: L and the XSPH velocity alone where kinematic
-    ADDED = (0, 1, 2, 3, 6, 7) if KIN else tuple(range(11))
+    # the view entries a mechanical pair's kinematic terms read of the neighbour, and the sums
+    # they add to it (L, the XSPH velocity); the full terms' loops run over ranges, which the
+    # compiler makes faster code of than of a tuple
+    KINEMATIC_READ = KINEMATIC_VIEW + (tuple(range(17, VIEW_FIELDS)) if CORRECT else ())
+    KINEMATIC_SUMS = (0, 1, 2, 3, 6, 7)
     VW = view_width(options)
     zero, four = F(0.0), F(4.0)
     B = BLOCK
@@ -253,9 +253,12 @@ def _make_pair_sums(options, blocks, terms):
                 visc += buf[U(o + 9 * B)]
                 work += buf[U(o + 10 * B)]
             j = U(jb[U(m)])
-            for f in ADDED:
-                acc[U(c), j, U(f)] += buf[U(o + (11 + f) * B)]
-            if not KIN:
+            if KIN:
+                for f in KINEMATIC_SUMS:
+                    acc[U(c), j, U(f)] += buf[U(o + (11 + f) * B)]
+            else:
+                for f in range(11):
+                    acc[U(c), j, U(f)] += buf[U(o + (11 + f) * B)]
                 acc[U(c), j, SUM_MIN_R2] = min(acc[U(c), j, SUM_MIN_R2],
                                                buf[U(ROW_R2 * B + m)])
         return lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work
@@ -280,10 +283,15 @@ def _make_pair_sums(options, blocks, terms):
         the neighbours' views into the block, then each pair's terms into i's sums and its
         neighbour's, in list order, as one pair at a time adds them."""
         a = load_view(views, i * VW, 1)
-        if a[16]:
-            for m in range(nm):   # not the position, which the pair reads as dx, dy
+        if a[16] and KIN:
+            for m in range(nm):
                 o = jb[U(m)] * VW
-                for f in NEIGHBOUR_VIEW:
+                for f in KINEMATIC_READ:
+                    buf[U(f * B + m)] = views[U(o + f)]
+        elif a[16]:
+            for m in range(nm):   # all but the position, which the pair reads as dx, dy
+                o = jb[U(m)] * VW
+                for f in range(2, VW):
                     buf[U(f * B + m)] = views[U(o + f)]
         elif KIN:
             return

@@ -30,7 +30,7 @@ eng = CpuEngine(PhysicsOptions(mechanics=False, plasticity=False, artificial_str
 eng.prepare(st)
 for k in range(5):
     eng.step(st, 1e-3, k * 1e-3)
-used = [eng.pair_sums] + [f for f in eng.loops.values() if f.signatures]
+used = list(eng.pair_sums.values()) + [f for f in eng.loops.values() if f.signatures]
 print(json.dumps(dict(T=[float(t) for t in st.s[T]], T0=[float(t) for t in T0],
                       hits=sum(sum(f.stats.cache_hits.values()) for f in used),
                       misses=sum(sum(f.stats.cache_misses.values()) for f in used))))

@@ -99,6 +99,25 @@ def test_gradient_correction_halves_the_period_error(period):
     assert abs(corrected / T_THEORY - 1) < 0.6 * abs(classic / T_THEORY - 1)
 
 
+SYMPLECTIC = 'numerics.integrator="symplectic_euler"'
+
+
+def test_the_symplectic_euler_scheme_keeps_the_discrete_plates_period(period):
+    # at its default step, three times the predictor–corrector's (cfl 1.5 against 0.5): the
+    # scheme's own period error, (ω dt)²/24 on a mode, is 10⁻⁷ on the plate's bending mode
+    assert period("plate.end_time_s=0.17", SYMPLECTIC) == \
+        pytest.approx(plate_modal_period(10), rel=0.005)
+
+
+def test_the_symplectic_euler_scheme_fails_beyond_its_bound(tmp_path):
+    # an undamped mode of the scheme grows once ω dt > 2 (its amplification matrix
+    # [[1, −θ], [θ, 1 − θ²]] has trace 2 − θ² and determinant 1); the energy check stops it
+    _, res, _, _ = run(tmp_path, "plate", SYMPLECTIC, "numerics.cfl=2.05",
+                       "plate.end_time_s=0.03")
+    assert res.status == "failed"
+    assert res.failure_reason.startswith("energy_growth"), res.failure_reason
+
+
 @pytest.mark.slow
 def test_period_error_falls_with_resolution(period):
     coarse = period("plate.end_time_s=0.17", CLASSIC)
