@@ -19,6 +19,7 @@ from ..physics.layout import FLAGS, RESTING, SUM_MIN_R2, X, Y
 from ..physics.rates import KINEMATIC_VIEW, THERMAL_VIEW
 from .compile_cache import keyed
 from .tool_stencil import make_apply
+from .vector_width import vector_lanes
 
 # a particle's pairs are evaluated BLOCK at a time from a scratch of their views (field-major, a
 # constant row stride): in that form the compiler evaluates a vector of pairs at once (four in
@@ -33,27 +34,6 @@ SCRATCH_ROWS = ROW_OUT + 22
 # then a small part of a run (a 29-row quick cut, 5 694 particles, runs ~200 s); the small
 # validation scenes (the rings at 1 mm spacing, 4 400 particles) stay below
 BLOCKS_FROM_PARTICLES = 5000
-
-
-# CPUs on which the compiler (LLVM) uses 512-bit vectors by default; on Intel's AVX-512 chips it
-# prefers 256-bit ones
-WIDE_VECTOR_CPUS = ("znver4", "znver5")
-
-
-def vector_lanes(itemsize):
-    """Values of itemsize bytes in one of the compiler's vectors on this CPU (numba's target:
-    NUMBA_CPU_NAME and NUMBA_CPU_FEATURES where set, else the host's)."""
-    import llvmlite.binding as llvm
-    from numba.core import config
-    name = config.CPU_NAME or llvm.get_host_cpu_name()
-    features = config.CPU_FEATURES
-    if features is None:
-        avx2 = llvm.get_host_cpu_features().get("avx2", False)
-    else:
-        avx2 = "+avx2" in features.split(",")
-    bits = 512 if name in WIDE_VECTOR_CPUS and "-prefer-256-bit" not in (features or "") else (
-        256 if avx2 else 128)
-    return bits // (8 * itemsize)
 
 
 def empty_scratch(n_items):
@@ -92,8 +72,7 @@ def _make_pair_sums(options, blocks, terms):
     pair_increments = ph.pair_increments_kinematic if KIN else ph.pair_increments
     CORRECT = options.gradient_correction
     # the view entries a mechanical pair's kinematic terms read of the neighbour, and the sums
-    # they add to it (L, the XSPH velocity); the full terms' loops run over ranges, which the
-    # compiler makes faster code of than of a tuple
+    # they add to it (L, the XSPH velocity); the full terms keep their loops over ranges
     KINEMATIC_READ = KINEMATIC_VIEW + (tuple(range(17, VIEW_FIELDS)) if CORRECT else ())
     KINEMATIC_SUMS = (0, 1, 2, 3, 6, 7)
     VW = view_width(options)
@@ -256,11 +235,10 @@ def _make_pair_sums(options, blocks, terms):
             if KIN:
                 for f in KINEMATIC_SUMS:
                     acc[U(c), j, U(f)] += buf[U(o + (11 + f) * B)]
-            else:
-                for f in range(11):
-                    acc[U(c), j, U(f)] += buf[U(o + (11 + f) * B)]
-                acc[U(c), j, SUM_MIN_R2] = min(acc[U(c), j, SUM_MIN_R2],
-                                               buf[U(ROW_R2 * B + m)])
+                continue
+            for f in range(11):
+                acc[U(c), j, U(f)] += buf[U(o + (11 + f) * B)]
+            acc[U(c), j, SUM_MIN_R2] = min(acc[U(c), j, SUM_MIN_R2], buf[U(ROW_R2 * B + m)])
         return lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work
 
     @njit(inline="always", cache=False)
