@@ -171,7 +171,8 @@ class ArtificialStress(Section):
 # the default ω_max dt of each integrator and gradient form (by gradient_correction), under the
 # stable limits measured on the plate (docs/method.md §6): the predictor–corrector 0.58–0.67 with
 # the corrected gradient for ν = 0 … 0.49, 0.69–0.74 with the kernel's for ν = 0 … 0.3; the
-# symplectic Euler scheme 1.7–1.8 and over 1.8, 1.1–1.2 and over 1.3
+# symplectic Euler scheme 1.7–1.8 (corrected) and 1.1–1.3 (kernel) at ν = 0.3975 … 0.49, higher
+# below
 CFL_DEFAULT = {("predictor_corrector", False): 0.64, ("predictor_corrector", True): 0.5,
                ("symplectic_euler", False): 1.0, ("symplectic_euler", True): 1.5}
 

@@ -13,7 +13,7 @@ One step, t → t + dt:
     moments                       (gradient correction)
     ghosts                        (thermal mirror ghosts)
     image_velocities              (a clamp held by images)
-    rates                         the one neighbour loop (a PairSum: CUDA gathers with rates_i;
+    rates                         the neighbour loop (a PairSum: CUDA gathers with rates_i;
                                   the CPU sums each pair once, then rates_finish)
     image_reactions               (a clamp held by images)
     correct                       yⁿ⁺¹, the return mapping, then the tool contact at t + dt

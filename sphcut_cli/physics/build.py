@@ -102,8 +102,7 @@ def make_scalar_physics(precision="float64", return_norm="correct"):
 def make_physics(options: PhysicsOptions):
     """Scalar physics plus the per-particle bodies (moments_i, ghost_i, image_velocity_i,
     image_reaction_i, rates_i and rates_finish_i with the pair functions and their kinematic
-    forms, predict_i, kick_i,
-    correct_i, contact_i, and the neighbour list's).
+    forms, predict_i, kick_i, correct_i, contact_i, and the neighbour list's).
 
     options.precision is the precision of the pair arithmetic in rates_i only; the integration,
     the return mapping and the contact (accumulated state) are float64 always.

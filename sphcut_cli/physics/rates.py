@@ -1,4 +1,4 @@
-"""The rates of the one neighbour loop, written once for both engines: what a pair reads of each
+"""The rates of the neighbour loops, written once for both engines: what a pair reads of each
 particle (pair_view), one pair's terms in the sums of both its particles (pair_increments), and a
 particle's rates from its sums (rates_from_sums).
 
