@@ -139,7 +139,7 @@ def make_rates_i(ph, options, terms="all"):
             jxx, jxy, jyx, jyy = dvx * gbx, dvx * gby, dvy * gbx, dvy * gby
             pij = zero if KINEMATIC else artificial_viscosity(
                 -(dvx * dx + dvy * dy), inv_den, h, c_a, c_b, inv_rho_bar, alpha, beta)
-            if not KINEMATIC:   # the first evaluation's terms
+            if not KINEMATIC:   # the forces and their books (not in the kinematic walk)
                 if BOOKS:
                     visc = pij * (dvx * gx + dvy * gy)
                 fn = as_weight(w, inv_w_dx, as_n) if AS else zero
