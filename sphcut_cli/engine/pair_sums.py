@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..physics.build import PhysicsOptions, make_physics, rates_build
-from ..physics.layout import FLAGS, RESTING, SUM_MIN_R2, X, Y
+from ..physics.layout import FLAGS, RESTING, SUM_MIN_R2, VX, VY, X, Y
 from ..physics.rates import KINEMATIC_VIEW, THERMAL_VIEW
 from .compile_cache import keyed
 from .tool_stencil import make_apply
@@ -201,8 +201,6 @@ def _make_pair_sums(options, blocks, terms):
         # particle's pairs carry heat alone; Gray's usual exponent gives f⁴ by two
         # multiplications, not a pow() call that would keep the loop from being vectorised
         lxx, lxy, lyx, lyy, ax, ay, xsx, xsy, heat, visc, work = sums
-        if KIN and not a[16]:   # a thermal-only particle has no kinematic terms
-            return sums
         if not a[16]:
             thermal_block(a, buf, whole_vectors(nm), pc)
             o = (ROW_OUT + 8) * B
@@ -271,9 +269,7 @@ def _make_pair_sums(options, blocks, terms):
                 o = jb[U(m)] * VW
                 for f in range(2, VW):
                     buf[U(f * B + m)] = views[U(o + f)]
-        elif KIN:
-            return
-        else:
+        else:   # the kinematic walk skips thermal-only particles (walk_chunk)
             for m in range(nm):
                 o = jb[U(m)] * VW
                 for f in THERMAL_VIEW:
@@ -324,7 +320,10 @@ def _make_pair_sums(options, blocks, terms):
                             scratch, scratch_j, sbeg, send, spartner, scoef_a, scoef_b, snear2):
         pc = pair_constants(num)
         for i in prange(s.shape[1]):   # what each particle shows its neighbours, in a row
-            store_view(pair_view(i, s, aux, iv, mat), views, i * VW, 1)
+            if KIN:   # after the step's full walk: its views, but for the kicked velocity
+                views[i * VW + 2], views[i * VW + 3] = s[VX, i], s[VY, i]
+            else:
+                store_view(pair_view(i, s, aux, iv, mat), views, i * VW, 1)
         for item in prange(items.shape[0]):
             c, first, end_id = items[item, 0], items[item, 1], items[item, 2]
             walk_chunk(c, first, end_id, where, s, iv, wbeg, wend, wlist, views, pc, acc,

@@ -124,7 +124,7 @@ def step_schedule(options):
     steps.append(PairSum("rates"))
     if options.image_ghosts:
         steps.append(Pass("image_reactions", ("image_reaction_i",)))
-    if options.integrator == "symplectic_euler":
+    if options.integrator == "symplectic_euler" and options.mechanics:   # else nothing to kick
         steps.append(Pass("kick", ("kick_i",)))
         if options.image_ghosts:   # the images follow their partners' new velocities
             steps.append(Pass("image_velocities", ("image_velocity_i",)))
