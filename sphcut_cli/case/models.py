@@ -201,7 +201,15 @@ class Numerics(Section):
     # inertia ×f for a √f larger time step (cutting only: ρ·f in the momentum equation and the
     # sound speed, c_p/f so that ρc_p, the heat and the thermal time step stay physical)
     mass_scaling: Annotated[float, Field(ge=1, le=10_000)] = 1.0
+    # how the rigid tool holds the workpiece out (docs/method.md §3): "penalty", the paper
+    # solver's spring α_c m |g|/dt² (contact_stiffness), or "kinematic", each step a particle
+    # inside is put back on the surface and its approach stopped by an impulse (no parameter;
+    # a cut with it does not yet stay stable: docs/method.md §3)
+    contact: Literal["penalty", "kinematic"] = "penalty"
     contact_stiffness: Annotated[float, Field(gt=0, le=1)] = 0.1
+    # the slip friction opposes: "tangential", v − (v·n)n, or the paper solver's component-wise
+    # v − v∘n ("reference_solver", penalty only: a reproduction switch, wrong off the axes)
+    contact_slip: Literal["tangential", "reference_solver"] = "tangential"
     artificial_viscosity: ArtificialViscosity = ArtificialViscosity()
     artificial_stress: ArtificialStress = ArtificialStress()
     heat_conduction: bool = True
@@ -227,6 +235,12 @@ class Numerics(Section):
     # rebuilt when a particle has moved half the skin since (0: rebuilt every step)
     neighbour_skin_over_dx: Annotated[float, Field(ge=0, le=2.0)] = 0.2
 
+    @model_validator(mode="after")
+    def _slip_of_the_penalty(self):
+        if self.contact_slip == "reference_solver" and self.contact != "penalty":
+            raise ValueError("numerics.contact_slip: \"reference_solver\" reproduces the paper "
+                             "solver's penalty friction; it needs numerics.contact = \"penalty\"")
+        return self
 
 
 # host memory a particle takes: state, rates, aux and contact arrays, the CPU engine's sort

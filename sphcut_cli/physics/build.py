@@ -32,6 +32,12 @@ class PhysicsOptions:
     artificial_stress: bool = True
     gradient_correction: bool = False
     contact: bool = False          # a rigid analytic tool (cutting)
+    # how the tool holds the workpiece out (physics.contact_update): "penalty", a spring
+    # α_c m/dt² whose force acts in the next step (the paper's solver), or "kinematic", the
+    # approach stopped within the step by an impulse; its slip "tangential", or the paper
+    # solver's component-wise "reference_solver" (a reproduction switch, wrong off the axes)
+    contact_method: str = "penalty"
+    contact_slip: str = "tangential"
     mirror_ghosts: bool = False    # thermal ghosts that take their T from a mirror particle
     image_ghosts: bool = False     # a clamp face held by odd images of the free particles
     # the artificial stress's pair weight: Gray's f^n, or f^n less its value at the rest spacing
@@ -51,7 +57,8 @@ class PhysicsOptions:
 # the fields of a build that the pair rates read (physics.rates.make_rates_i); the return, the
 # contact and the plastic update are the integration's (physics.integration)
 RATES_FIELDS = ("precision", "mechanics", "conduction", "artificial_stress", "gradient_correction",
-                "mirror_ghosts", "image_ghosts", "shifted_artificial_stress", "energy_books")
+                "mirror_ghosts", "image_ghosts", "shifted_artificial_stress", "energy_books",
+                "contact_method")
 # the bodies that read no field of a build (the neighbour list's), and those that read only
 # the precision or only the rates' fields
 NO_FIELDS = ("index_by_id_i", "count_neighbours_i", "fill_neighbours_i", "mark_reference_i")
@@ -78,8 +85,9 @@ def bodies_build(bodies, options):
 
 
 @lru_cache(maxsize=None)
-def make_scalar_physics(precision="float64", return_norm="correct"):
-    """The scalar physics functions for one float type and return norm, as a namespace."""
+def make_scalar_physics(precision="float64", return_norm="correct", contact_slip="tangential"):
+    """The scalar physics functions for one float type, return norm and contact slip, as a
+    namespace."""
     F = PRECISIONS[precision]
     ns = SimpleNamespace(F=F)
     ns.kernel_value, ns.kernel_derivative, ns.kernel_pair = make_kernel(F)
@@ -92,9 +100,8 @@ def make_scalar_physics(precision="float64", return_norm="correct"):
     (ns.pair_reciprocals, ns.artificial_viscosity, ns.artificial_stress, ns.pair_weight,
      ns.shifted_pair_weight, ns.xsph_weight) = make_stabilisers(F)
     ns.mls_gradient_rows = make_consistency(F)
-    (ns.tool_gap, ns.friction_coefficient, ns.penalty_force, ns.friction_force,
-     ns.rests_ahead) = make_contact(
-        F, ns.homologous_temperature)
+    vars(ns).update(vars(make_contact(F, ns.homologous_temperature,
+                                      reference_slip=contact_slip == "reference_solver")))
     return ns
 
 
@@ -114,7 +121,8 @@ def make_physics(options: PhysicsOptions):
     from .contact_update import make_contact_i
     from .integration import make_update_i
 
-    ns = SimpleNamespace(**vars(make_scalar_physics("float64", options.return_norm)))
+    ns = SimpleNamespace(**vars(make_scalar_physics("float64", options.return_norm,
+                                                    options.contact_slip)))
     ns.options = options
     (ns.rates_i, ns.rates_finish_i, ns.pair_constants, ns.pair_view, ns.pair_offset,
      ns.pair_increments) = make_rates_i(make_scalar_physics(options.precision), options)

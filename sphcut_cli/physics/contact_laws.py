@@ -1,5 +1,6 @@
-"""Rigid analytic tool: signed distance and outward normal of a rounded wedge, penalty contact and
-elastic–plastic Coulomb friction with μ(T) (docs/method.md §3). The cutting scene wires these
+"""Rigid analytic tool: signed distance and outward normal of a rounded wedge, the kinematic
+contact's impulses (the normal approach stopped, Coulomb's return on the tangential impulse), the
+penalty contact and elastic–plastic Coulomb friction, μ(T) (docs/method.md §3). The cutting scene wires these
 into the engine; here they are pure functions.
 
 Tool frame: the sharp corner (tip) at the origin, the tool moving along +x. The rake face rises
@@ -7,6 +8,7 @@ from the tip with outward normal n_r = (cos γ, sin γ); the flank runs back and
 angle with outward normal n_f = (−sin α, −cos α). The edge arc of radius r is tangent to both.
 """
 import math
+from types import SimpleNamespace
 
 from numba import njit
 
@@ -41,7 +43,7 @@ def lowest_point_offset(tool):
     return float(tool[0]["arc_y"] - tool[0]["edge_radius"])
 
 
-def make_contact(F, homologous_temperature):
+def make_contact(F, homologous_temperature, reference_slip=False):
     zero, one = F(0.0), F(1.0)
 
     @njit(inline="always", cache=True)
@@ -85,16 +87,51 @@ def make_contact(F, homologous_temperature):
         return k * nx, k * ny
 
     @njit(inline="always", cache=True)
+    def tangential_slip(vx, vy, nx, ny):
+        """method.md §3: the tangential part of the relative velocity, v_t = v − (v·n)n [m/s]."""
+        vn = vx * nx + vy * ny
+        return vx - vn * nx, vy - vn * ny
+
+    @njit(inline="always", cache=True)
+    def reference_solver_slip(vx, vy, nx, ny):
+        """method.md §3: the reference solver's slip v − v∘n, a component-wise product (its bug,
+        right only where n is a coordinate axis; reproduction only) [m/s]."""
+        return vx - vx * nx, vy - vy * ny
+
+    slip_of = reference_solver_slip if reference_slip else tangential_slip
+
+    @njit(inline="always", cache=True)
+    def approach_stop(vn):
+        """method.md §3: the kinematic contact's normal velocity change, Δv_n = max(−v_n, 0): a
+        particle approaching the rigid tool (v_n < 0) stops, one leaving it is let go [m/s]."""
+        return -vn if vn < zero else zero
+
+    @njit(inline="always", cache=True)
+    def friction_impulse(vtx, vty, jn, mu, m):
+        """method.md §3: Coulomb's return on the tangential impulse, j_t = −m v_t while
+        m|v_t| ≤ μ j_n (stick), else −μ j_n v_t/|v_t| (slip) [N s/m].
+
+        v_t tangential relative velocity [m/s]; jn ≥ 0 the step's normal impulse [N s/m]; mu [-];
+        m [kg/m]. Returns (j_tx, j_ty, slipping).
+        """
+        vt = math.sqrt(vtx * vtx + vty * vty)
+        limit = mu * jn
+        if m * vt <= limit:
+            return -m * vtx, -m * vty, False
+        k = limit / vt
+        return -k * vtx, -k * vty, True
+
+    @njit(inline="always", cache=True)
     def friction_force(ftx, fty, vx, vy, nx, ny, fn, mu, m, dt, alpha_c):
         """method.md §3: elastic–plastic Coulomb friction, trial f* = f_old − α_c m v_t/dt [N/m].
 
         f_old (ftx, fty) [N/m] projected on the current tangent; v relative velocity [m/s]; n the
-        outward normal; fn = |f_N| [N/m]; mu [-]. v_t = v − (v·n)n. Returns (f_tx, f_ty, slipping).
+        outward normal; fn = |f_N| [N/m]; mu [-]. v_t = v − (v·n)n (or the reference solver's
+        slip, a build's reproduction switch). Returns (f_tx, f_ty, slipping).
         """
         fo = ftx * nx + fty * ny
         ftx, fty = ftx - fo * nx, fty - fo * ny
-        vn = vx * nx + vy * ny
-        vtx, vty = vx - vn * nx, vy - vn * ny
+        vtx, vty = slip_of(vx, vy, nx, ny)
         k = alpha_c * m / dt
         sx, sy = ftx - k * vtx, fty - k * vty
         s = math.sqrt(sx * sx + sy * sy)
@@ -109,4 +146,8 @@ def make_contact(F, homologous_temperature):
         tool's tip at tip_x [m] (x a number or an array)."""
         return x - tip_x >= moving_ahead
 
-    return tool_gap, friction_coefficient, penalty_force, friction_force, rests_ahead
+    return SimpleNamespace(tool_gap=tool_gap, friction_coefficient=friction_coefficient,
+                           penalty_force=penalty_force, friction_force=friction_force,
+                           rests_ahead=rests_ahead, tangential_slip=tangential_slip,
+                           slip_of=slip_of, approach_stop=approach_stop,
+                           friction_impulse=friction_impulse)

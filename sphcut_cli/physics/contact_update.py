@@ -1,16 +1,26 @@
 """contact_i: the per-particle tool contact update, run after the corrector (docs/method.md §3).
 
 At the new positions, with the tool moved to the new time: gap and normal against the analytic
-tool, penalty force, elastic–plastic Coulomb friction with μ(T) or constant μ, frictional heat.
-The forces act in the next step's momentum equation. Each particle writes only its own columns.
+tool, then one of two contacts (a build's options.contact_method):
+
+- kinematic (the default): a particle ending inside the rigid tool is put back on its surface and
+  its approach stopped (Δv_n = −v_n), and friction returns the tangential impulse onto
+  μ(T) times the normal one; the impulse acts within the step, so the tool's force is exactly the
+  momentum it gave;
+- penalty: the paper solver's spring f_N = α_c m |g|/dt² with elastic–plastic Coulomb friction,
+  whose forces act in the next step's momentum equation.
+
+Either way: frictional heat and the running sums of impulse and work. Each particle writes only
+its own columns.
 """
 import math
 
 from numba import njit
 
 from .layout import (
-    CASE, DEPTH, FIXED_TEMPERATURE, FLAGS, FNX, FNY, FTX, FTY, IMPX, IMPY, M, MAT, MAT_CP,
-    MAT_MECHANICAL, MAT_TM, MAT_TR, QHELD, QTOOL, RESTING, T, VX, VY, WCON, WFR, X, Y,
+    CASE, DEPTH, FIXED_TEMPERATURE, FIXED_VELOCITY, FLAGS, FNX, FNY, FTX, FTY, IMPX,
+    IMPY, M, MAT, MAT_CP, MAT_MECHANICAL, MAT_TM, MAT_TR, QHELD, QTOOL, RESTING, T, VX, VY, WCON,
+    WFR, X, Y,
 )
 from .records import LAW_COULOMB
 
@@ -20,15 +30,88 @@ def make_contact_i(ph):
     zero, half = F(0.0), F(0.5)
     tool_gap, penalty_force = ph.tool_gap, ph.penalty_force
     friction_force, friction_coefficient = ph.friction_force, ph.friction_coefficient
-    rests_ahead = ph.rests_ahead
+    approach_stop, friction_impulse = ph.approach_stop, ph.friction_impulse
+    tangential_slip, rests_ahead = ph.tangential_slip, ph.rests_ahead
+    KINEMATIC = ph.options.contact_method == "kinematic"
+
+    @njit(inline="always", cache=True)
+    def coefficient(s, iv, mat, friction, i, m_i):
+        """Eqs. (1)–(2): μ of particle i's case, constant or μ(T) at its temperature [-]."""
+        law = friction[iv[CASE, i]]
+        if law.law == LAW_COULOMB:
+            return law.mu
+        return friction_coefficient(s[T, i], law.mu0, law.q, mat[m_i, MAT_TR], mat[m_i, MAT_TM])
+
+    @njit(inline="always", cache=True)
+    def friction_heat(s, cont, iv, mat, tl, i, m_i, work):
+        """method.md §3: particle i's friction work [J/m] booked, its share η heating the
+        particle, less the tool's share."""
+        cont[WFR, i] += work
+        heat = tl.heat_fraction * work
+        to_tool = tl.heat_to_tool_fraction * heat
+        cont[QTOOL, i] += to_tool
+        if iv[FLAGS, i] & FIXED_TEMPERATURE:
+            s[QHELD, i] += heat - to_tool
+        else:
+            s[T, i] += (heat - to_tool) / (s[M, i] * mat[m_i, MAT_CP])
+
+    @njit(inline="always", cache=True)
+    def kinematic_contact(s, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt):
+        """method.md §3: particle i, a depth −gap inside the tool, back on its surface; the
+        impulse j = m Δv that stops its approach and the friction's return on its tangential
+        part; the work the impulse takes from the tool's motion and the friction's heat, the
+        tangential impulse's work against the slip. gap [m] (< 0), n the outward normal, dt
+        [s]; impulses [N s/m], the step's forces j/dt [N/m], work [J/m]."""
+        if iv[FLAGS, i] & FIXED_VELOCITY:   # held by its own boundary
+            return
+        s[X, i] -= gap * nx
+        s[Y, i] -= gap * ny
+        mass, speed = s[M, i], tl.speed
+        vx, vy = s[VX, i] - speed, s[VY, i]            # relative to the tool
+        dvn = approach_stop(vx * nx + vy * ny)
+        vtx, vty = tangential_slip(vx, vy, nx, ny)
+        mu = coefficient(s, iv, mat, friction, i, m_i)
+        jtx, jty, _ = friction_impulse(vtx, vty, mass * dvn, mu, mass)
+        jx, jy = mass * dvn * nx + jtx, mass * dvn * ny + jty
+        wx, wy = vx + half * jx / mass, vy + half * jy / mass   # the mean relative velocity
+        cont[WCON, i] -= jx * wx + jy * wy
+        cont[FNX, i], cont[FNY, i] = mass * dvn * nx / dt, mass * dvn * ny / dt
+        cont[FTX, i], cont[FTY, i] = jtx / dt, jty / dt
+        cont[IMPX, i] += jx
+        cont[IMPY, i] += jy
+        s[VX, i] += jx / mass
+        s[VY, i] += jy / mass
+        # the slip before and after the tangential impulse, on the mean of which it works
+        ux, uy = vtx + half * jtx / mass, vty + half * jty / mass
+        friction_heat(s, cont, iv, mat, tl, i, m_i, -(jtx * ux + jty * uy))
+
+    @njit(inline="always", cache=True)
+    def penalty_contact(s, s0, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt):
+        """method.md §3: the penalty force on particle i, a depth −gap inside the tool, and the
+        elastic–plastic Coulomb friction with its history; they act in the next step. gap [m]
+        (< 0), n the outward normal, dt [s]; forces [N/m], work [J/m]."""
+        mass, speed = s[M, i], tl.speed
+        alpha_c = tl.contact_stiffness
+        fnx, fny = penalty_force(gap, nx, ny, mass, dt, alpha_c)
+        fn = math.sqrt(fnx * fnx + fny * fny)
+        mu = coefficient(s, iv, mat, friction, i, m_i)
+        vx, vy = s[VX, i] - speed, s[VY, i]
+        ftx, fty, _ = friction_force(cont[FTX, i], cont[FTY, i], vx, vy, nx, ny, fn, mu, mass,
+                                     dt, alpha_c)
+        cont[FNX, i], cont[FNY, i], cont[FTX, i], cont[FTY, i] = fnx, fny, ftx, fty
+        cont[IMPX, i] += (fnx + ftx) * dt
+        cont[IMPY, i] += (fny + fty) * dt
+        vtx, vty = tangential_slip(vx, vy, nx, ny)
+        work = math.sqrt(ftx * ftx + fty * fty) * math.sqrt(vtx * vtx + vty * vty) * dt
+        friction_heat(s, cont, iv, mat, tl, i, m_i, work)
 
     @njit(inline="always", cache=True)
     def contact_i(i, s, s0, cont, iv, mat, tool, friction, t, dt):
-        """method.md §3: contact and friction force on particle i at time t, and frictional heat.
+        """method.md §3: contact and friction on particle i at time t, and frictional heat.
 
-        s, cont, iv: particle arrays [field, particle]; s0: the state at the step's start; tool:
-        the tool record (records.TOOL, one element); friction: each case's friction law
-        (records.FRICTION); t, dt [s]. Forces [N/m], heat and work [J/m].
+        s, cont, iv: particle arrays [field, particle]; s0: the state at the step's start;
+        tool: the tool record (records.TOOL, one element); friction: each case's friction law
+        (records.FRICTION); t, dt [s]. Forces [N/m], impulses [N s/m], heat and work [J/m].
         """
         m_i = iv[MAT, i]
         if mat[m_i, MAT_MECHANICAL] < half:
@@ -40,11 +123,12 @@ def make_contact_i(ph):
             if not rests_ahead(s[X, i], tl.tip_x0 + speed * t, tl.moving_ahead):
                 iv[FLAGS, i] &= ~RESTING
             return
-        # the work the force of the step just taken took from the tool's motion, at the mean
-        # velocity over the step (what the kinetic energy's change sees)
-        fx, fy = cont[FNX, i] + cont[FTX, i], cont[FNY, i] + cont[FTY, i]
-        cont[WCON, i] -= (fx * (half * (s[VX, i] + s0[VX, i]) - speed)
-                          + fy * half * (s[VY, i] + s0[VY, i])) * dt
+        if not KINEMATIC:
+            # the work the force of the step just taken took from the tool's motion, at the
+            # mean velocity over the step (what the kinetic energy's change sees)
+            fx, fy = cont[FNX, i] + cont[FTX, i], cont[FNY, i] + cont[FTY, i]
+            cont[WCON, i] -= (fx * (half * (s[VX, i] + s0[VX, i]) - speed)
+                              + fy * half * (s[VY, i] + s0[VY, i])) * dt
         px = s[X, i] - (tl.tip_x0 + speed * t)
         py = s[Y, i] - tl.tip_y0
         gap, nx, ny = tool_gap(px, py, tl)
@@ -52,32 +136,9 @@ def make_contact_i(ph):
             cont[FNX, i] = cont[FNY, i] = cont[FTX, i] = cont[FTY, i] = cont[DEPTH, i] = zero
             return
         cont[DEPTH, i] = -gap
-        mass = s[M, i]
-        alpha_c = tl.contact_stiffness
-        fnx, fny = penalty_force(gap, nx, ny, mass, dt, alpha_c)
-        fn = math.sqrt(fnx * fnx + fny * fny)
-        law = friction[iv[CASE, i]]
-        if law.law == LAW_COULOMB:
-            mu = law.mu
+        if KINEMATIC:
+            kinematic_contact(s, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt)
         else:
-            mu = friction_coefficient(s[T, i], law.mu0, law.q, mat[m_i, MAT_TR],
-                                      mat[m_i, MAT_TM])
-        vx, vy = s[VX, i] - speed, s[VY, i]
-        ftx, fty, _ = friction_force(cont[FTX, i], cont[FTY, i], vx, vy, nx, ny, fn, mu, mass,
-                                     dt, alpha_c)
-        cont[FNX, i], cont[FNY, i], cont[FTX, i], cont[FTY, i] = fnx, fny, ftx, fty
-        cont[IMPX, i] += (fnx + ftx) * dt
-        cont[IMPY, i] += (fny + fty) * dt
-        vn = vx * nx + vy * ny
-        vtx, vty = vx - vn * nx, vy - vn * ny
-        work = math.sqrt(ftx * ftx + fty * fty) * math.sqrt(vtx * vtx + vty * vty) * dt
-        cont[WFR, i] += work
-        heat = tl.heat_fraction * work
-        to_tool = tl.heat_to_tool_fraction * heat
-        cont[QTOOL, i] += to_tool
-        if iv[FLAGS, i] & FIXED_TEMPERATURE:
-            s[QHELD, i] += heat - to_tool
-        else:
-            s[T, i] += (heat - to_tool) / (mass * mat[m_i, MAT_CP])
+            penalty_contact(s, s0, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt)
 
     return contact_i

@@ -49,6 +49,9 @@ def make_rates_i(ph, options, terms="all"):
     IMAGES = options.image_ghosts    # a clamp held by images: its particles carry no stress
     BOOKS = options.energy_books
     KINEMATIC = terms == "kinematic"
+    # the penalty's force of the last contact acts in this step; the kinematic contact's impulse
+    # acted within its own step (physics.contact_update)
+    PENDING_CONTACT = options.contact_method == "penalty"
 
     @njit(inline="always", cache=True)
     def pair_constants(num):
@@ -211,8 +214,11 @@ def make_rates_i(ph, options, terms="all"):
             d[DX, i] = vxi + xsx
             d[DY, i] = vyi + xsy
             if not KINEMATIC:
-                d[DVX, i] = ax + (cont[FNX, i] + cont[FTX, i]) / mass_i
-                d[DVY, i] = ay + (cont[FNY, i] + cont[FTY, i]) / mass_i
+                if PENDING_CONTACT:
+                    ax += (cont[FNX, i] + cont[FTX, i]) / mass_i
+                    ay += (cont[FNY, i] + cont[FTY, i]) / mass_i
+                d[DVX, i] = ax
+                d[DVY, i] = ay
         mi = iv[MAT, i]
         rhoi = F(s[RHO, i])
         rigid = IMAGES and (flags & FIXED_VELOCITY) != 0   # the clamp: no strain energy

@@ -128,6 +128,8 @@ def build(case, points=None):
                              plasticity=True,
                              **artificial_stress_options(case.numerics),
                              gradient_correction=case.numerics.gradient_correction, contact=True,
+                             contact_method=case.numerics.contact,
+                             contact_slip=case.numerics.contact_slip,
                              return_norm=case.numerics.return_norm)
     dt = mechanical_time_step(case.numerics, num[0]["h"], mat, speed)
     if conduction:

@@ -34,7 +34,8 @@ def main(case_file, n_steps, *overrides):
               "plastic": int((states["cpu"].s[EPS] > 0).sum()),
               "resting": int(((states["cpu"].iv[FLAGS] & RESTING) != 0).sum()),
               "return_norm": scene.options.return_norm,
-              "integrator": scene.options.integrator}
+              "integrator": scene.options.integrator,
+              "contact": [scene.options.contact_method, scene.options.contact_slip]}
     report.update(relative_differences(states["cpu"], states["cuda"]))
     print(json.dumps(report))
 

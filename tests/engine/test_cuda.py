@@ -22,7 +22,9 @@ BUILDS = {"cut-fp64": PhysicsOptions(contact=True),
                                           gradient_correction=True, image_ghosts=True,
                                           shifted_artificial_stress=True),
           "heat-only": PhysicsOptions(mechanics=False, mirror_ghosts=True),
-          "cut-symplectic-euler": PhysicsOptions(contact=True, integrator="symplectic_euler")}
+          "cut-symplectic-euler": PhysicsOptions(contact=True, integrator="symplectic_euler"),
+          "cut-kinematic-contact": PhysicsOptions(contact=True, contact_method="kinematic"),
+          "cut-reference-slip": PhysicsOptions(contact=True, contact_slip="reference_solver")}
 
 
 def test_numba_cuda_is_the_nvidia_package_not_numbas_deprecated_copy():
@@ -92,6 +94,16 @@ def test_simulated_cuda_engine_matches_the_cpu_engine_with_the_workpiece_resting
     # the tiny cut's last columns rest (workpiece.moving_ahead_mm, twice its 0.1 mm height)
     rep = _simulate(str(CASES / "ti6al4v-quick.toml"), "3", "workpiece.moving_ahead_mm=0.2")
     assert rep["resting"] > 0 and rep["in_contact"] > 0
+    for k in ("s", "d", "aux", "cont", "iv"):
+        assert rep[k] <= 1e-13, (k, rep[k])
+
+
+@pytest.mark.parametrize("contact", ['numerics.contact="kinematic"',
+                                     'numerics.contact_slip="reference_solver"'])
+def test_simulated_cuda_engine_matches_the_cpu_engine_with_each_contact(contact):
+    rep = _simulate(str(CASES / "ti6al4v-quick.toml"), "3", contact)
+    assert rep["in_contact"] > 0 and rep["contact"] in (["kinematic", "tangential"],
+                                                        ["penalty", "reference_solver"])
     for k in ("s", "d", "aux", "cont", "iv"):
         assert rep[k] <= 1e-13, (k, rep[k])
 

@@ -5,7 +5,9 @@
    the tool's motion while friction sticks (μ > tan 10°), f_N (cos γ + μ sin γ, sin γ − μ cos γ)
    per particle once it slides (μ < tan 10°).
 2. A free elastic block thrown at the rake face bounces off: the impulse the tool gave equals the
-   block's change of momentum (a conservation law; the SPH forces are pairwise antisymmetric).
+   block's change of momentum (a conservation law; the SPH forces are pairwise antisymmetric),
+   with either contact; the kinematic contact's impulse acts within its step, and no particle
+   ends a step inside the tool.
 """
 import math
 
@@ -17,7 +19,7 @@ from sphcut_cli.engine.cpu import CpuEngine
 from sphcut_cli.physics.build import PhysicsOptions
 from sphcut_cli.physics.contact_laws import tool_record
 from sphcut_cli.physics.layout import (
-    FIXED_VELOCITY, FNX, FNY, FTX, FTY, IMPX, IMPY, M, VX, VY,
+    FIXED_VELOCITY, FNX, FNY, FTX, FTY, IMPX, IMPY, M, VX, VY, X,
 )
 from sphcut_cli.physics.records import LAW_COULOMB, friction_laws
 from sphcut_cli.scenes.common import (
@@ -29,7 +31,7 @@ E, NU, RHO, DX = 100e9, 0.3, 5000.0, 10e-6
 ALPHA_C = 0.1
 
 
-def block(nx, ny, rake_deg, mu, fixed, speed, vx0=0.0):
+def block(nx, ny, rake_deg, mu, fixed, speed, vx0=0.0, contact="penalty"):
     x, y = square_lattice(0.0, nx * DX, 0.0, ny * DX, DX)
     n = len(x)
     mat = np.array([material_row(RHO, E, NU)])
@@ -42,7 +44,8 @@ def block(nx, ny, rake_deg, mu, fixed, speed, vx0=0.0):
                        speed=speed, contact_stiffness=ALPHA_C)
     friction = friction_laws(1, mu=mu, law=LAW_COULOMB)
     flags = np.full(n, FIXED_VELOCITY if fixed else 0, dtype=np.int64)
-    options = PhysicsOptions(conduction=False, plasticity=False, contact=True)
+    options = PhysicsOptions(conduction=False, plasticity=False, contact=True,
+                             contact_method=contact)
     scene = Scene("block", x, y, np.full(n, vx0), np.zeros(n), np.full(n, RHO),
                   np.full(n, RHO * DX * DX), np.full(n, 300.0), np.zeros(n, dtype=np.int64), flags,
                   np.zeros(n, dtype=np.int64), mat, num, (-40 * DX, -40 * DX, 40 * DX, 40 * DX),
@@ -95,18 +98,28 @@ def test_rigid_block_forces_match_the_hand_calculation(mu, sticks):
         assert abs(fy) < 0.1 * fx
 
 
-def test_free_block_bouncing_off_the_rake_face_conserves_momentum():
+@pytest.mark.parametrize("contact", ["penalty", "kinematic"])
+def test_free_block_bouncing_off_the_rake_face_conserves_momentum(contact):
     # the block flies at −20 m/s into a face moving at +1 m/s, and rebounds
-    scene, state, engine = block(12, 8, 0.0, 0.2, fixed=False, speed=1.0, vx0=-20.0)
+    scene, state, engine = block(12, 8, 0.0, 0.2, fixed=False, speed=1.0, vx0=-20.0,
+                                 contact=contact)
     state.tool[0]["tip_x0"] = -0.6 * DX   # a vertical face just left of the block
     mass = state.s[M].sum()
     p0 = (state.s[M] * state.s[VX]).sum()
-    advance(engine, state, scene.dt, 4000)
+    deepest = 0.0
+    for k in range(4000):
+        engine.step(state, scene.dt, k * scene.dt)
+        if contact == "kinematic" and k % 50 == 0:   # the face is x = tip, the rake normal +x
+            tip = state.tool[0]["tip_x0"] + state.tool[0]["speed"] * (k + 1) * scene.dt
+            deepest = max(deepest, float((tip - state.s[X]).max()))
     p1x = (state.s[M] * state.s[VX]).sum()
     p1y = (state.s[M] * state.s[VY]).sum()
-    # the last step's contact force is stored but not applied yet
+    # the penalty's last contact force is stored but not applied yet; the kinematic one acted
     pending_x = (state.cont[FNX] + state.cont[FTX]).sum() * scene.dt
     pending_y = (state.cont[FNY] + state.cont[FTY]).sum() * scene.dt
+    if contact == "kinematic":
+        pending_x = pending_y = 0.0
+        assert deepest < 1e-3 * DX
     assert state.cont[IMPX].sum() > 0.5 * mass * 20.0          # it did hit
     assert p1x / mass > 1.0                                     # and bounced off the face
     assert p1x - p0 == pytest.approx(state.cont[IMPX].sum() - pending_x, rel=1e-9)
