@@ -100,9 +100,11 @@ def unborne_strain(st, sel, bonds):
 
 def pieces(st, sel, dx):
     """Sizes of the pieces of the mechanical particles of sel, linked within PIECE_LINK dx,
-    largest first, and each particle's piece label (aligned with the returned indices)."""
+    largest first, and each particle's piece label (aligned with the returned indices). A
+    particle whose position is not finite belongs to no piece (the health check names it)."""
     m = st.iv[MAT, sel]
     body = sel[st.mat[m, MAT_MECHANICAL] > 0]
+    body = body[np.isfinite(st.s[X, body]) & np.isfinite(st.s[Y, body])]
     xy = np.column_stack([st.s[X, body], st.s[Y, body]])
     pairs = cKDTree(xy).query_pairs(PIECE_LINK * dx, output_type="ndarray")
     n = len(body)

@@ -87,3 +87,17 @@ def test_a_block_moved_off_the_workpiece_is_a_piece_of_its_size():
     assert fail.check == "separation" and "a piece of 9 particles" in fail.message
     limits = HealthLimits(spacing_fatal=False, max_detached_particles=9)
     assert check_case(st, sel, st.grid, scene.dx, limits, 0.0, 0.0, 0.0, 0) is None
+
+
+def test_a_particle_gone_to_nan_is_no_piece_and_the_check_names_it():
+    case = load_case(CASES / "ti6al4v-quick.toml", ["workpiece.length_mm=0.7", "cut.length_mm=0.05"])
+    scene = build_scene(case)
+    st = scene.state()
+    (sel,) = case_index(st, 1)
+    wp = sel[st.mat[st.iv[MAT, sel], MAT_MECHANICAL] > 0]
+    st.s[X, wp[5]] = np.nan
+    sizes, _, _ = pieces(st, sel, scene.dx)
+    assert list(sizes) == [len(wp) - 1]
+    fail = check_case(st, sel, st.grid, scene.dx, HealthLimits(spacing_fatal=False), 0.0, 0.0,
+                      0.0, 0)
+    assert fail.check == "non_finite" and "1 particle" in fail.message
