@@ -1,7 +1,7 @@
 """Rigid analytic tool: signed distance and outward normal of a rounded wedge, the kinematic
 contact's impulses (the normal approach stopped, Coulomb's return on the tangential impulse), the
-penalty contact and elastic–plastic Coulomb friction, μ(T) (docs/method.md §3). The cutting scene wires these
-into the engine; here they are pure functions.
+penalty contact and elastic–plastic Coulomb friction, μ(T) (docs/method.md §3). The cutting scene
+wires these into the engine; here they are pure functions.
 
 Tool frame: the sharp corner (tip) at the origin, the tool moving along +x. The rake face rises
 from the tip with outward normal n_r = (cos γ, sin γ); the flank runs back and up at the clearance

@@ -3,12 +3,11 @@
 At the new positions, with the tool moved to the new time: gap and normal against the analytic
 tool, then one of two contacts (a build's options.contact_method):
 
-- kinematic (the default): a particle ending inside the rigid tool is put back on its surface and
-  its approach stopped (Δv_n = −v_n), and friction returns the tangential impulse onto
-  μ(T) times the normal one; the impulse acts within the step, so the tool's force is exactly the
-  momentum it gave;
-- penalty: the paper solver's spring f_N = α_c m |g|/dt² with elastic–plastic Coulomb friction,
-  whose forces act in the next step's momentum equation.
+- penalty (the default): the paper solver's spring f_N = α_c m |g|/dt² with elastic–plastic
+  Coulomb friction, whose forces act in the next step's momentum equation;
+- kinematic: a particle ending inside the rigid tool is put back on its surface and its approach
+  stopped (Δv_n = −v_n), and friction returns the tangential impulse onto μ(T) times the normal
+  one; the impulse acts within the step, so the tool's force is exactly the momentum it gave.
 
 Either way: frictional heat and the running sums of impulse and work. Each particle writes only
 its own columns.
@@ -86,7 +85,7 @@ def make_contact_i(ph):
         friction_heat(s, cont, iv, mat, tl, i, m_i, -(jtx * ux + jty * uy))
 
     @njit(inline="always", cache=True)
-    def penalty_contact(s, s0, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt):
+    def penalty_contact(s, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt):
         """method.md §3: the penalty force on particle i, a depth −gap inside the tool, and the
         elastic–plastic Coulomb friction with its history; they act in the next step. gap [m]
         (< 0), n the outward normal, dt [s]; forces [N/m], work [J/m]."""
@@ -139,6 +138,6 @@ def make_contact_i(ph):
         if KINEMATIC:
             kinematic_contact(s, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt)
         else:
-            penalty_contact(s, s0, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt)
+            penalty_contact(s, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt)
 
     return contact_i

@@ -112,7 +112,8 @@ def test_a_particle_leaving_the_tool_is_put_on_its_surface_and_let_go():
     contact(p, tl, 0.0)
     assert abs(gap_of(p, tl, 0.0)) < 1e-9 * DX
     assert p["cont"][IMPX, 0] == p["cont"][IMPY, 0] == 0.0      # no impulse pulls it back
-    assert (p["s"][VX, 0], p["s"][VY, 0]) == pytest.approx(tuple(np.array([SPEED, 0.0]) + n + 2 * tan))
+    leaving = np.array([SPEED, 0.0]) + n + 2 * tan
+    assert (p["s"][VX, 0], p["s"][VY, 0]) == pytest.approx(tuple(leaving))
     assert p["cont"][WFR, 0] == 0.0
 
 
