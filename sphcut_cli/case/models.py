@@ -202,9 +202,9 @@ class Numerics(Section):
     # sound speed, c_p/f so that ρc_p, the heat and the thermal time step stay physical)
     mass_scaling: Annotated[float, Field(ge=1, le=10_000)] = 1.0
     # how the rigid tool holds the workpiece out (docs/method.md §3): "penalty", the paper
-    # solver's spring α_c m |g|/dt² (contact_stiffness), or "kinematic", each step a particle
-    # inside is put back on the surface and its approach stopped by an impulse (no parameter;
-    # a cut with it does not yet stay stable: docs/method.md §3)
+    # solver's spring α_c m |g|/dt² (contact_stiffness), or "kinematic", each step the approach
+    # of a particle that would end inside is stopped by an impulse (no parameter; with the
+    # symplectic Euler integrator)
     contact: Literal["penalty", "kinematic"] = "penalty"
     contact_stiffness: Annotated[float, Field(gt=0, le=1)] = 0.1
     # the slip friction opposes: "tangential", v − (v·n)n, or the paper solver's component-wise
@@ -236,10 +236,15 @@ class Numerics(Section):
     neighbour_skin_over_dx: Annotated[float, Field(ge=0, le=2.0)] = 0.2
 
     @model_validator(mode="after")
-    def _slip_of_the_penalty(self):
+    def _contact_of_the_scheme(self):
         if self.contact_slip == "reference_solver" and self.contact != "penalty":
-            raise ValueError("numerics.contact_slip: \"reference_solver\" reproduces the paper "
+            raise ValueError("contact_slip: \"reference_solver\" reproduces the paper "
                              "solver's penalty friction; it needs numerics.contact = \"penalty\"")
+        if self.contact == "kinematic" and self.integrator != "symplectic_euler":
+            # measured: the quick cut blows up 0.05–0.2 mm in at any step (docs/method.md §3)
+            raise ValueError("contact: \"kinematic\" needs numerics.integrator = "
+                             "\"symplectic_euler\" (the predictor–corrector takes its stress "
+                             "from a velocity the contact has not yet stopped, and goes unstable)")
         return self
 
 

@@ -19,7 +19,9 @@ One step, t → t + dt:
     correct                       yⁿ⁺¹, the return mapping, then the tool contact at t + dt
 
 The symplectic Euler scheme (options.integrator) saves yⁿ in the predictor without advancing it,
-takes the rates there, kicks the velocity (kick: vⁿ⁺¹ = vⁿ + dt a), takes the kinematic rates
+takes the rates there, kicks the velocity (kick: vⁿ⁺¹ = vⁿ + dt a; with the kinematic contact,
+contact_kick then stops the approach of a particle that would end inside the tool), takes the
+kinematic rates
 (dr/dt, dρ/dt, dS/dt) again at the new velocity (image_velocities, rates_kinematic) and corrects
 from those.
 
@@ -42,6 +44,7 @@ BODY_ARGS = {
     "kick_i": ("s", "s0", "d", "iv", "dt"),
     "correct_i": ("s", "s0", "d", "iv", "mat", "num", "dt"),
     "contact_i": ("s", "s0", "cont", "iv", "mat", "tool", "friction", "t_end", "dt"),
+    "contact_kick_i": ("s", "s0", "cont", "iv", "mat", "tool", "friction", "t_end", "dt"),
     "index_by_id_i": ("iv", "where"),
     "count_neighbours_i": ("s", "iv", "start", "grid", "r2list", "count"),
     "fill_neighbours_i": ("s", "iv", "start", "grid", "r2list", "nstart", "nlist"),
@@ -126,6 +129,8 @@ def step_schedule(options):
         steps.append(Pass("image_reactions", ("image_reaction_i",)))
     if options.integrator == "symplectic_euler" and options.mechanics:   # else nothing to kick
         steps.append(Pass("kick", ("kick_i",)))
+        if options.contact and options.contact_method == "kinematic":
+            steps.append(Pass("contact_kick", ("contact_kick_i",)))
         if options.image_ghosts:   # the images follow their partners' new velocities
             steps.append(Pass("image_velocities", ("image_velocity_i",)))
         steps.append(PairSum("rates_kinematic", "kinematic"))

@@ -109,7 +109,7 @@ def make_scalar_physics(precision="float64", return_norm="correct", contact_slip
 def make_physics(options: PhysicsOptions):
     """Scalar physics plus the per-particle bodies (moments_i, ghost_i, image_velocity_i,
     image_reaction_i, rates_i and rates_finish_i with the pair functions and their kinematic
-    forms, predict_i, kick_i, correct_i, contact_i, and the neighbour list's).
+    forms, predict_i, kick_i, correct_i, contact_i, contact_kick_i, and the neighbour list's).
 
     options.precision is the precision of the pair arithmetic in rates_i only; the integration,
     the return mapping and the contact (accumulated state) are float64 always.
@@ -133,7 +133,7 @@ def make_physics(options: PhysicsOptions):
     ns.ghost_i = make_ghost_i(ns)
     ns.image_velocity_i, ns.image_reaction_i = make_image_i(ns)
     ns.predict_i, ns.kick_i, ns.correct_i = make_update_i(ns, options)
-    ns.contact_i = make_contact_i(ns)
+    ns.contact_i, ns.contact_kick_i = make_contact_i(ns)
     (ns.count_neighbours_i, ns.fill_neighbours_i, ns.mark_reference_i,
      ns.index_by_id_i) = (count_neighbours_i, fill_neighbours_i, mark_reference_i, index_by_id_i)
     return ns

@@ -26,12 +26,19 @@ from .records import LAW_COULOMB
 
 def make_contact_i(ph):
     F = ph.F
-    zero, half = F(0.0), F(0.5)
+    zero, half, one = F(0.0), F(0.5), F(1.0)
     tool_gap, penalty_force = ph.tool_gap, ph.penalty_force
     friction_force, friction_coefficient = ph.friction_force, ph.friction_coefficient
     approach_stop, friction_impulse = ph.approach_stop, ph.friction_impulse
     tangential_slip, rests_ahead = ph.tangential_slip, ph.rests_ahead
     KINEMATIC = ph.options.contact_method == "kinematic"
+    # the symplectic Euler scheme stops the approach on the kicked velocity, before the stress
+    # and the positions are taken from it (contact_kick_i); after the corrector only what is left
+    KICKED = KINEMATIC and ph.options.integrator == "symplectic_euler"
+    # an impulse's work is booked at the mean of the velocities before and after it (one the
+    # positions moved with), or, on the kicked velocity that no position moved with, at the one
+    # after it (the symplectic Euler scheme books every force's power at vⁿ⁺¹)
+    W = one if KICKED else half
 
     @njit(inline="always", cache=True)
     def coefficient(s, iv, mat, friction, i, m_i):
@@ -55,34 +62,64 @@ def make_contact_i(ph):
             s[T, i] += (heat - to_tool) / (s[M, i] * mat[m_i, MAT_CP])
 
     @njit(inline="always", cache=True)
-    def kinematic_contact(s, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt):
-        """method.md §3: particle i, a depth −gap inside the tool, back on its surface; the
-        impulse j = m Δv that stops its approach and the friction's return on its tangential
-        part; the work the impulse takes from the tool's motion and the friction's heat, the
-        tangential impulse's work against the slip. gap [m] (< 0), n the outward normal, dt
-        [s]; impulses [N s/m], the step's forces j/dt [N/m], work [J/m]."""
-        if iv[FLAGS, i] & FIXED_VELOCITY:   # held by its own boundary
-            return
-        s[X, i] -= gap * nx
-        s[Y, i] -= gap * ny
+    def stopping_impulse(s, cont, iv, mat, friction, tl, i, m_i, dvn, nx, ny, dt):
+        """method.md §3: the impulse j = m Δv on particle i that changes its normal velocity
+        relative to the tool by dvn ≥ 0 [m/s] along the outward normal n, with the friction's
+        return on its tangential part; the work it takes from the tool's motion and the
+        friction's heat, the tangential impulse's work against the slip. dt [s]; impulses
+        [N s/m], the step's forces j/dt added to the particle's [N/m], work [J/m]."""
         mass, speed = s[M, i], tl.speed
         vx, vy = s[VX, i] - speed, s[VY, i]            # relative to the tool
-        dvn = approach_stop(vx * nx + vy * ny)
         vtx, vty = tangential_slip(vx, vy, nx, ny)
         mu = coefficient(s, iv, mat, friction, i, m_i)
         jtx, jty, _ = friction_impulse(vtx, vty, mass * dvn, mu, mass)
         jx, jy = mass * dvn * nx + jtx, mass * dvn * ny + jty
-        wx, wy = vx + half * jx / mass, vy + half * jy / mass   # the mean relative velocity
+        wx, wy = vx + W * jx / mass, vy + W * jy / mass   # the velocity its work is at
         cont[WCON, i] -= jx * wx + jy * wy
-        cont[FNX, i], cont[FNY, i] = mass * dvn * nx / dt, mass * dvn * ny / dt
-        cont[FTX, i], cont[FTY, i] = jtx / dt, jty / dt
+        cont[FNX, i] += mass * dvn * nx / dt
+        cont[FNY, i] += mass * dvn * ny / dt
+        cont[FTX, i] += jtx / dt
+        cont[FTY, i] += jty / dt
         cont[IMPX, i] += jx
         cont[IMPY, i] += jy
         s[VX, i] += jx / mass
         s[VY, i] += jy / mass
-        # the slip before and after the tangential impulse, on the mean of which it works
-        ux, uy = vtx + half * jtx / mass, vty + half * jty / mass
+        ux, uy = vtx + W * jtx / mass, vty + W * jty / mass   # the slip it works against
         friction_heat(s, cont, iv, mat, tl, i, m_i, -(jtx * ux + jty * uy))
+
+
+    @njit(inline="always", cache=True)
+    def kinematic_contact(s, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt):
+        """method.md §3: particle i, a depth −gap inside the tool, back on its surface and its
+        approach stopped, Δv_n = max(−v_n, 0), by stopping_impulse. gap [m] (< 0), n the
+        outward normal, dt [s]."""
+        if iv[FLAGS, i] & FIXED_VELOCITY:   # held by its own boundary
+            return
+        s[X, i] -= gap * nx
+        s[Y, i] -= gap * ny
+        vn = (s[VX, i] - tl.speed) * nx + s[VY, i] * ny
+        stopping_impulse(s, cont, iv, mat, friction, tl, i, m_i, approach_stop(vn), nx, ny, dt)
+
+    @njit(inline="always", cache=True)
+    def contact_kick_i(i, s, s0, cont, iv, mat, tool, friction, t, dt):
+        """method.md §3, §6: the symplectic Euler scheme's contact on the kicked velocity: where
+        particle i would end the step inside the tool (at xⁿ + dt vⁿ⁺¹, the tool at t), the
+        impulse that takes it to the surface instead, Δv_n = −g/dt, with its friction; the
+        stress and the positions are then taken from the velocity it leaves.
+
+        s: state at xⁿ with the kicked velocity, cont, iv: particle arrays [field, particle];
+        tool, friction: records; t the step's end, dt [s].
+        """
+        m_i = iv[MAT, i]
+        cont[FNX, i] = cont[FNY, i] = cont[FTX, i] = cont[FTY, i] = zero
+        if mat[m_i, MAT_MECHANICAL] < half or iv[FLAGS, i] & (RESTING | FIXED_VELOCITY):
+            return
+        tl = tool[0]
+        px = s[X, i] + dt * s[VX, i] - (tl.tip_x0 + tl.speed * t)
+        py = s[Y, i] + dt * s[VY, i] - tl.tip_y0
+        gap, nx, ny = tool_gap(px, py, tl)
+        if gap < zero:
+            stopping_impulse(s, cont, iv, mat, friction, tl, i, m_i, -gap / dt, nx, ny, dt)
 
     @njit(inline="always", cache=True)
     def penalty_contact(s, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt):
@@ -131,8 +168,12 @@ def make_contact_i(ph):
         px = s[X, i] - (tl.tip_x0 + speed * t)
         py = s[Y, i] - tl.tip_y0
         gap, nx, ny = tool_gap(px, py, tl)
+        # the step's forces: the penalty keeps its friction's history where it touches; with
+        # contact_kick_i they are its own, and this adds what is left
+        if not KICKED and (gap >= zero or KINEMATIC):
+            cont[FNX, i] = cont[FNY, i] = cont[FTX, i] = cont[FTY, i] = zero
         if gap >= zero:
-            cont[FNX, i] = cont[FNY, i] = cont[FTX, i] = cont[FTY, i] = cont[DEPTH, i] = zero
+            cont[DEPTH, i] = zero
             return
         cont[DEPTH, i] = -gap
         if KINEMATIC:
@@ -140,4 +181,4 @@ def make_contact_i(ph):
         else:
             penalty_contact(s, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt)
 
-    return contact_i
+    return contact_i, contact_kick_i

@@ -40,6 +40,21 @@ def test_a_depth_of_cut_under_four_spacings_is_refused():
     assert "needs ≥ 4 particles across the depth of cut" in lines(r)[0]
 
 
+def test_the_kinematic_contact_with_the_predictor_corrector_is_refused():
+    r = runner.invoke(app, ["run", str(CASES / "ti6al4v-quick.toml"), "--print-case",
+                            "--set", 'numerics.contact="kinematic"'])
+    assert r.exit_code == 2
+    (line,) = lines(r)
+    assert 'numerics.contact: "kinematic" needs numerics.integrator = "symplectic_euler"' in line
+    r = runner.invoke(app, ["run", str(CASES / "ti6al4v-quick.toml"), "--print-case",
+                            "--set", 'numerics.contact="kinematic"',
+                            "--set", 'numerics.integrator="symplectic_euler"',
+                            "--set", 'numerics.contact_slip="reference_solver"'])
+    assert r.exit_code == 2
+    (line,) = lines(r)
+    assert 'numerics.contact_slip: "reference_solver" reproduces' in line
+
+
 def test_an_edge_sharper_than_a_quarter_spacing_is_warned_about():
     # 17 rows over the quick case's 0.3 mm: dx = 0.01875 mm, a quarter of it 0.0047 mm
     r = runner.invoke(app, ["run", str(CASES / "ti6al4v-quick.toml"), "--print-case",

@@ -23,7 +23,8 @@ BUILDS = {"cut-fp64": PhysicsOptions(contact=True),
                                           shifted_artificial_stress=True),
           "heat-only": PhysicsOptions(mechanics=False, mirror_ghosts=True),
           "cut-symplectic-euler": PhysicsOptions(contact=True, integrator="symplectic_euler"),
-          "cut-kinematic-contact": PhysicsOptions(contact=True, contact_method="kinematic"),
+          "cut-kinematic-contact": PhysicsOptions(contact=True, contact_method="kinematic",
+                                                  integrator="symplectic_euler"),
           "cut-reference-slip": PhysicsOptions(contact=True, contact_slip="reference_solver")}
 
 
@@ -48,6 +49,7 @@ def test_every_kernel_types_and_lowers(build):
     assert {"predict", "rates", "correct", "count_neighbours", "fill_neighbours"} <= set(names)
     if BUILDS[build].integrator == "symplectic_euler":
         assert {"kick", "rates_kinematic"} <= set(names)
+    assert ("contact_kick" in names) == (BUILDS[build].contact_method == "kinematic")
     for name in names:
         type_check(BUILDS[build], name)
 
@@ -98,10 +100,11 @@ def test_simulated_cuda_engine_matches_the_cpu_engine_with_the_workpiece_resting
         assert rep[k] <= 1e-13, (k, rep[k])
 
 
-@pytest.mark.parametrize("contact", ['numerics.contact="kinematic"',
-                                     'numerics.contact_slip="reference_solver"'])
+@pytest.mark.parametrize("contact", [('numerics.contact="kinematic"',
+                                      'numerics.integrator="symplectic_euler"'),
+                                     ('numerics.contact_slip="reference_solver"',)])
 def test_simulated_cuda_engine_matches_the_cpu_engine_with_each_contact(contact):
-    rep = _simulate(str(CASES / "ti6al4v-quick.toml"), "3", contact)
+    rep = _simulate(str(CASES / "ti6al4v-quick.toml"), "3", *contact)
     assert rep["in_contact"] > 0 and rep["contact"] in (["kinematic", "tangential"],
                                                         ["penalty", "reference_solver"])
     for k in ("s", "d", "aux", "cont", "iv"):

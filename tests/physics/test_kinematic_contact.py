@@ -182,3 +182,49 @@ def test_friction_forces_are_the_step_impulses_over_dt():
     ft = np.array([p["cont"][FTX, 0], p["cont"][FTY, 0]])
     assert ft * DT == pytest.approx(-0.3 * MASS * 1.0 * tan, rel=1e-12)
     assert math.hypot(*ft) * DT == pytest.approx(0.3 * MASS, rel=1e-12)
+
+
+kicked = make_physics(PhysicsOptions(contact=True, contact_method="kinematic", conduction=False,
+                                     plasticity=False, integrator="symplectic_euler"))
+
+
+@pytest.mark.parametrize("face", ["rake", "edge", "flank"])
+@pytest.mark.parametrize("vt, mu, sticks", [(0.3, 0.5, True), (3.0, 0.2, False)])
+def test_the_kicked_velocity_is_stopped_at_the_surface(face, vt, mu, sticks):
+    # the symplectic Euler scheme's contact (contact_kick_i): a particle d outside the face whose
+    # kicked velocity would take it v_n dt − d inside by the step's end lands on the surface
+    tl = tool()
+    name, base, n, tan = next(f for f in faces(tl) if f[0] == face)
+    t, vn = 3e-7, 2.0
+    d = 0.5 * vn * DT                       # outside by half a step's approach
+    # at the step's start (the tool then at t − dt): d outside; the tool at t is the step's end
+    p = particle(base + d * n + np.array([SPEED * (t - DT), 0.0]),
+                 np.array([SPEED, 0.0]) - vn * n + vt * tan, mu)
+    v0 = np.array([p["s"][VX, 0] - SPEED, p["s"][VY, 0]])
+    kicked.contact_kick_i(0, p["s"], p["s0"], p["cont"], p["iv"], p["mat"], tl, p["friction"],
+                          t, DT)
+    s, cont = p["s"], p["cont"]
+    # by hand: where the kicked velocity would take it (tool frame), the gap and normal there
+    g = tl[0]
+    end = base + d * n + DT * v0
+    if face == "edge":
+        q = end - np.array([g["arc_x"], g["arc_y"]])
+        n_end, gap = q / np.linalg.norm(q), np.linalg.norm(q) - R
+    else:
+        n_end, gap = n, (end - base) @ n
+    assert gap == pytest.approx(d - vn * DT, rel=1e-3)           # inside by v_n dt − d
+    rel = np.array([s[VX, 0] - SPEED, s[VY, 0]])
+    assert rel @ n_end == pytest.approx(v0 @ n_end - gap / DT, rel=1e-9)   # ends on it
+    j = np.array([cont[IMPX, 0], cont[IMPY, 0]])
+    jn = -MASS * gap / DT
+    t_end = np.array([-n_end[1], n_end[0]])
+    vt_end = v0 @ t_end
+    assert j @ n_end == pytest.approx(jn, rel=1e-9)
+    if sticks:
+        assert j @ t_end == pytest.approx(-MASS * vt_end, rel=1e-9)
+        assert abs(cont[WFR, 0]) < 1e-12 * MASS * vt ** 2
+    else:                                   # the slip left after μ j_n, which it works against
+        assert abs(j @ t_end) == pytest.approx(mu * jn, rel=1e-9)
+        assert cont[WFR, 0] == pytest.approx(mu * jn * (abs(vt_end) - mu * jn / MASS), rel=1e-9)
+    # its work at the velocity it leaves (the scheme's power at vⁿ⁺¹): −j·v_rel after
+    assert cont[WCON, 0] == pytest.approx(-(j @ rel), rel=1e-9)
