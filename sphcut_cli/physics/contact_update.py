@@ -49,9 +49,10 @@ def make_contact_i(ph):
         return friction_coefficient(s[T, i], law.mu0, law.q, mat[m_i, MAT_TR], mat[m_i, MAT_TM])
 
     @njit(inline="always", cache=True)
-    def friction_heat(s, cont, iv, mat, tl, i, m_i, work):
+    def friction_heat(s, cont, iv, mat, tl, i, m_i, work, heated):
         """method.md §3: particle i's friction work [J/m] booked, its share η heating the
-        particle, less the tool's share."""
+        particle, less the tool's share; heated: the state whose T takes it (s, or s0 before
+        the corrector integrates T from it)."""
         cont[WFR, i] += work
         heat = tl.heat_fraction * work
         to_tool = tl.heat_to_tool_fraction * heat
@@ -59,15 +60,16 @@ def make_contact_i(ph):
         if iv[FLAGS, i] & FIXED_TEMPERATURE:
             s[QHELD, i] += heat - to_tool
         else:
-            s[T, i] += (heat - to_tool) / (s[M, i] * mat[m_i, MAT_CP])
+            heated[T, i] += (heat - to_tool) / (s[M, i] * mat[m_i, MAT_CP])
 
     @njit(inline="always", cache=True)
-    def stopping_impulse(s, cont, iv, mat, friction, tl, i, m_i, dvn, nx, ny, dt):
+    def stopping_impulse(s, cont, iv, mat, friction, tl, i, m_i, dvn, nx, ny, dt, heated):
         """method.md §3: the impulse j = m Δv on particle i that changes its normal velocity
         relative to the tool by dvn ≥ 0 [m/s] along the outward normal n, with the friction's
         return on its tangential part; the work it takes from the tool's motion and the
         friction's heat, the tangential impulse's work against the slip. dt [s]; impulses
-        [N s/m], the step's forces j/dt added to the particle's [N/m], work [J/m]."""
+        [N s/m], the step's forces j/dt added to the particle's [N/m], work [J/m]; heated as
+        friction_heat's."""
         mass, speed = s[M, i], tl.speed
         vx, vy = s[VX, i] - speed, s[VY, i]            # relative to the tool
         vtx, vty = tangential_slip(vx, vy, nx, ny)
@@ -85,7 +87,7 @@ def make_contact_i(ph):
         s[VX, i] += jx / mass
         s[VY, i] += jy / mass
         ux, uy = vtx + W * jtx / mass, vty + W * jty / mass   # the slip it works against
-        friction_heat(s, cont, iv, mat, tl, i, m_i, -(jtx * ux + jty * uy))
+        friction_heat(s, cont, iv, mat, tl, i, m_i, -(jtx * ux + jty * uy), heated)
 
 
     @njit(inline="always", cache=True)
@@ -98,7 +100,8 @@ def make_contact_i(ph):
         s[X, i] -= gap * nx
         s[Y, i] -= gap * ny
         vn = (s[VX, i] - tl.speed) * nx + s[VY, i] * ny
-        stopping_impulse(s, cont, iv, mat, friction, tl, i, m_i, approach_stop(vn), nx, ny, dt)
+        stopping_impulse(s, cont, iv, mat, friction, tl, i, m_i, approach_stop(vn), nx, ny, dt,
+                         s)
 
     @njit(inline="always", cache=True)
     def contact_kick_i(i, s, s0, cont, iv, mat, tool, friction, t, dt):
@@ -119,7 +122,8 @@ def make_contact_i(ph):
         py = s[Y, i] + dt * s[VY, i] - tl.tip_y0
         gap, nx, ny = tool_gap(px, py, tl)
         if gap < zero:
-            stopping_impulse(s, cont, iv, mat, friction, tl, i, m_i, -gap / dt, nx, ny, dt)
+            # its heat to the T the corrector integrates from
+            stopping_impulse(s, cont, iv, mat, friction, tl, i, m_i, -gap / dt, nx, ny, dt, s0)
 
     @njit(inline="always", cache=True)
     def penalty_contact(s, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt):
@@ -139,7 +143,7 @@ def make_contact_i(ph):
         cont[IMPY, i] += (fny + fty) * dt
         vtx, vty = tangential_slip(vx, vy, nx, ny)
         work = math.sqrt(ftx * ftx + fty * fty) * math.sqrt(vtx * vtx + vty * vty) * dt
-        friction_heat(s, cont, iv, mat, tl, i, m_i, work)
+        friction_heat(s, cont, iv, mat, tl, i, m_i, work, s)
 
     @njit(inline="always", cache=True)
     def contact_i(i, s, s0, cont, iv, mat, tool, friction, t, dt):

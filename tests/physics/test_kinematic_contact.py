@@ -226,5 +226,8 @@ def test_the_kicked_velocity_is_stopped_at_the_surface(face, vt, mu, sticks):
     else:                                   # the slip left after μ j_n, which it works against
         assert abs(j @ t_end) == pytest.approx(mu * jn, rel=1e-9)
         assert cont[WFR, 0] == pytest.approx(mu * jn * (abs(vt_end) - mu * jn / MASS), rel=1e-9)
+        # the heat goes to the temperature the corrector integrates from (the step's start)
+        assert p["s0"][T, 0] == pytest.approx(cont[WFR, 0] / (MASS * CP), rel=1e-12)
+        assert p["s0"][T, 0] > 0.0
     # its work at the velocity it leaves (the scheme's power at vⁿ⁺¹): −j·v_rel after
     assert cont[WCON, 0] == pytest.approx(-(j @ rel), rel=1e-9)

@@ -233,3 +233,30 @@ def test_the_thermal_tool_reaches_its_extent_back_and_up_from_the_edge(extent_mm
     columns, rows = math.ceil(extent / scene.dx), math.ceil(extent / scene.dx - 0.5)
     assert np.ptp(state.s[X, tool]) == pytest.approx((columns - 1) * scene.dx, rel=1e-9)
     assert (rows - 2) * scene.dx - 1e-12 <= np.ptp(state.s[Y, tool]) <= (rows - 1) * scene.dx + 1e-12
+
+
+def test_the_kinematic_contact_holds_the_workpiece_out_and_keeps_the_books(tmp_path):
+    # the symplectic Euler scheme with the kinematic contact: no particle ends inside the tool
+    # (its gap at the last snapshot ≥ −10⁻³ dx), the heat is exactly χ W_p + η W_f, the
+    # contact's work is the friction's and the normal impulse's, each ≥ 0 (by hand: both are
+    # an impulse's power against the velocity it leaves), and the books close to the scheme's
+    # own error at this step
+    case, res, h, snaps = cut(tmp_path, "workpiece.particles_over_height=13",
+                              "workpiece.length_mm=1.0", "cut.length_mm=0.15",
+                              'numerics.contact="kinematic"',
+                              'numerics.integrator="symplectic_euler"', "numerics.cfl=1.0")
+    assert res.status == "complete", res.failure_reason
+    scene = build_scene(case)
+    tool, gap = scene.tool[0], make_scalar_physics().tool_gap
+    t, fields = snaps[-1][0], snaps[-1][1]
+    work = fields["body"] == 0
+    gaps = [gap(x - (tool["tip_x0"] + tool["speed"] * t), y - tool["tip_y0"], tool)[0]
+            for x, y in zip(fields["x"][work], fields["y"][work])]
+    assert min(gaps) > -1e-3 * scene.dx
+    assert min(gaps) < 0.05 * scene.dx                       # and something touches it
+    source = CHI * h["plastic_work"] + h["friction_work"]
+    np.testing.assert_allclose(h["heat"] + h["heat_to_boundary"], source, rtol=1e-9,
+                               atol=1e-9 * source[-1])
+    assert (h["contact_work"] >= h["friction_work"] - 1e-12).all()
+    assert h["friction_work"][-1] > 0.0
+    assert abs(h["energy_balance"][-1]) < 0.02 * h["tool_work"][-1]
