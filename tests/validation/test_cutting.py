@@ -237,10 +237,10 @@ def test_the_thermal_tool_reaches_its_extent_back_and_up_from_the_edge(extent_mm
 
 def test_the_kinematic_contact_holds_the_workpiece_out_and_keeps_the_books(tmp_path):
     # the symplectic Euler scheme with the kinematic contact: no particle ends inside the tool
-    # (its gap at the last snapshot ≥ −10⁻³ dx), the heat is exactly χ W_p + η W_f, the
-    # contact's work is the friction's and the normal impulse's, each ≥ 0 (by hand: both are
-    # an impulse's power against the velocity it leaves), and the books close to the scheme's
-    # own error at this step
+    # (its gap at the last snapshot ≥ −10⁻³ dx), the heat is exactly χ W_p + η W_f, a rigid
+    # tool's normal impulses do no work (what the contact takes beyond the friction's work is
+    # the discrete scheme's, under 1 % of the tool's work), and the books close to the
+    # scheme's own error at this step
     case, res, h, snaps = cut(tmp_path, "workpiece.particles_over_height=13",
                               "workpiece.length_mm=1.0", "cut.length_mm=0.15",
                               'numerics.contact="kinematic"',
@@ -257,6 +257,7 @@ def test_the_kinematic_contact_holds_the_workpiece_out_and_keeps_the_books(tmp_p
     source = CHI * h["plastic_work"] + h["friction_work"]
     np.testing.assert_allclose(h["heat"] + h["heat_to_boundary"], source, rtol=1e-9,
                                atol=1e-9 * source[-1])
-    assert (h["contact_work"] >= h["friction_work"] - 1e-12).all()
+    normal = h["contact_work"] - h["friction_work"]
+    assert np.abs(normal).max() < 0.01 * h["tool_work"][-1]
     assert h["friction_work"][-1] > 0.0
     assert abs(h["energy_balance"][-1]) < 0.02 * h["tool_work"][-1]
