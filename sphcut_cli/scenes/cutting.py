@@ -2,7 +2,8 @@
 optionally thermal tool particles; a batch of cases, one per (μ0, q) point.
 
 Workpiece: a node lattice on [0, l_x] × [0, l_y], `particles_over_height` rows. The bottom row and
-the far-end column are fixed and held at Tr, and so is the lower half of the entry face (x = 0).
+the far-end column are fixed and held at Tr, and so is the lower half of the entry face (x = 0),
+below two spacings under the tool's path (entry_clamp).
 """
 import math
 
@@ -54,6 +55,13 @@ def tool_particles(tool, gap_fn, y_low, dx, size):
     return X, Y, far
 
 
+def entry_clamp(height, depth, dx):
+    """The height up to which the entry face (x = 0) is held [m]: its lower half, and never
+    within two spacings of the tool's path (its lowest point at height − depth), through which
+    a held particle could not be pushed aside."""
+    return min(0.5 * height, height - depth - 2.0 * dx)
+
+
 def friction_laws_of(case, points):
     """The friction law of each grid point (μ0, q): records.FRICTION rows, case c's at [c]."""
     fr = case.friction
@@ -78,7 +86,8 @@ def build(case, points=None):
     X, Y = np.meshgrid(xs, ys)
     x, y = X.ravel(), Y.ravel()
     T_ref = m.reference_temperature_K
-    fixed = (y < 0.5 * dx) | (x > xs[-1] - 0.5 * dx) | ((x < 0.5 * dx) & (y < 0.5 * height))
+    fixed = (y < 0.5 * dx) | (x > xs[-1] - 0.5 * dx) | ((x < 0.5 * dx) & (y < entry_clamp(
+        height, depth, dx)))
     flags = np.where(fixed, FIXED_VELOCITY | FIXED_TEMPERATURE, 0).astype(np.int64)
     material = np.full(len(x), WORKPIECE, dtype=np.int64)
     vx = np.zeros(len(x))

@@ -135,6 +135,19 @@ def test_cut_scene_starts_the_tool_just_clear_of_the_workpiece():
     assert (state.s[T] == 300.0).all()
 
 
+@pytest.mark.parametrize("depth_mm, held_up_to_mm", [(0.1, 0.15), (0.2, 0.1 - 2 * 0.3 / 16)])
+def test_the_entry_face_is_held_below_the_tool_path(depth_mm, held_up_to_mm):
+    # its lower half (0.15 mm of the 0.3 mm workpiece), and no higher than two spacings
+    # (dx = 0.3/16 mm) below the tool's lowest point, 0.3 − depth: by hand
+    from sphcut_cli.physics.layout import FIXED_VELOCITY, FLAGS
+    scene = build_scene(load_case(QUICK, [f"cut.depth_mm={depth_mm}"]))
+    st = scene.state()
+    entry = (st.iv[MAT] == 0) & (st.s[X] < 0.5 * scene.dx) & (st.s[Y] > 0.5 * scene.dx)
+    held = entry & ((st.iv[FLAGS] & FIXED_VELOCITY) != 0)
+    y = st.s[Y] * 1e3
+    assert y[held].max() < held_up_to_mm <= y[entry & ~held].min() + 1e-9
+
+
 def test_tool_driven_through_the_workpiece_at_absurd_speed_is_reported(tmp_path):
     # 100 km/min: the tool advances ~0.2 dx a step, faster than the penalty can push back
     _, res, _, snaps = cut(tmp_path, "workpiece.particles_over_height=13",
