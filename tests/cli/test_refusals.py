@@ -41,18 +41,18 @@ def test_a_depth_of_cut_under_four_spacings_is_refused():
 
 
 def test_the_kinematic_contact_with_the_predictor_corrector_is_refused():
-    r = runner.invoke(app, ["run", str(CASES / "ti6al4v-quick.toml"), "--print-case",
-                            "--set", 'numerics.contact="kinematic"'])
-    assert r.exit_code == 2
-    (line,) = lines(r)
-    assert 'numerics.contact: "kinematic" needs numerics.integrator = "symplectic_euler"' in line
-    r = runner.invoke(app, ["run", str(CASES / "ti6al4v-quick.toml"), "--print-case",
-                            "--set", 'numerics.contact="kinematic"',
-                            "--set", 'numerics.integrator="symplectic_euler"',
-                            "--set", 'numerics.contact_slip="reference_solver"'])
-    assert r.exit_code == 2
-    (line,) = lines(r)
-    assert 'numerics.contact_slip: "reference_solver" reproduces' in line
+    def refusal(*sets):
+        args = [a for kv in sets for a in ("--set", kv)]
+        r = runner.invoke(app, ["run", str(CASES / "ti6al4v-quick.toml"), "--print-case", *args])
+        assert r.exit_code == 2
+        (line,) = lines(r)
+        return line
+    kinematic = 'numerics.contact="kinematic"'
+    assert ('numerics.contact: "kinematic" needs numerics.integrator = "symplectic_euler"'
+            in refusal(kinematic))
+    assert 'numerics.contact_slip: "reference_solver" reproduces' in refusal(
+        kinematic, 'numerics.integrator="symplectic_euler"',
+        'numerics.contact_slip="reference_solver"')
 
 
 def test_an_edge_sharper_than_a_quarter_spacing_is_warned_about():

@@ -12,7 +12,7 @@ import pytest
 from sphcut_cli.physics.build import PhysicsOptions, make_physics
 from sphcut_cli.physics.contact_laws import tool_record
 from sphcut_cli.physics.layout import (
-    CASE, DEPTH, FTX, FTY, IMPX, IMPY, M, MAT, MAT_CP, N_CONTACT, N_INT,
+    CASE, DEPTH, FTX, FTY, IMPX, IMPY, M, MAT, N_CONTACT, N_INT,
     N_STATE, QTOOL, T, VX, VY, WCON, WFR, X, Y,
 )
 from sphcut_cli.physics.records import LAW_COULOMB, friction_laws
