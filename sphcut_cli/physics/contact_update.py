@@ -1,13 +1,16 @@
-"""contact_i: the per-particle tool contact update, run after the corrector (docs/method.md §3).
+"""contact_i: the per-particle tool contact update, run after the corrector, and contact_kick_i,
+the kinematic contact on the kicked velocity (docs/method.md §3).
 
 At the new positions, with the tool moved to the new time: gap and normal against the analytic
 tool, then one of two contacts (a build's options.contact_method):
 
 - penalty (the default): the paper solver's spring f_N = α_c m |g|/dt² with elastic–plastic
   Coulomb friction, whose forces act in the next step's momentum equation;
-- kinematic: a particle ending inside the rigid tool is put back on its surface and its approach
-  stopped (Δv_n = −v_n), and friction returns the tangential impulse onto μ(T) times the normal
-  one; the impulse acts within the step, so the tool's force is exactly the momentum it gave.
+- kinematic (with the symplectic Euler scheme): contact_kick_i, after the kick, gives a particle
+  that would end the step inside the rigid tool the impulse that lands it on the surface, and
+  friction returns the tangential impulse onto μ(T) times the normal one; after the corrector,
+  what is left inside is put back on the surface and its approach stopped. The impulse acts
+  within the step, so the tool's force is exactly the momentum it gave.
 
 Either way: frictional heat and the running sums of impulse and work. Each particle writes only
 its own columns.
@@ -88,7 +91,6 @@ def make_contact_i(ph):
         s[VY, i] += jy / mass
         ux, uy = vtx + W * jtx / mass, vty + W * jty / mass   # the slip it works against
         friction_heat(s, cont, iv, mat, tl, i, m_i, -(jtx * ux + jty * uy), heated)
-
 
     @njit(inline="always", cache=True)
     def kinematic_contact(s, cont, iv, mat, friction, tl, i, m_i, gap, nx, ny, dt):
