@@ -21,9 +21,8 @@ One step, t → t + dt:
 The symplectic Euler scheme (options.integrator) saves yⁿ in the predictor without advancing it,
 takes the rates there, kicks the velocity (kick: vⁿ⁺¹ = vⁿ + dt a; with the kinematic contact,
 contact_kick then stops the approach of a particle that would end inside the tool), takes the
-kinematic rates
-(dr/dt, dρ/dt, dS/dt) again at the new velocity (image_velocities, rates_kinematic) and corrects
-from those.
+kinematic rates (dr/dt, dρ/dt, dS/dt) again at the new velocity (image_velocities,
+rates_kinematic) and corrects from those.
 
 The rebuild is due on the first step and whenever a particle's predicted position has drifted
 more than half the skin from where it was when the lists were built (physics.stencil).

@@ -112,14 +112,14 @@ def make_contact(F, homologous_temperature, reference_slip=False):
         m|v_t| ≤ μ j_n (stick), else −μ j_n v_t/|v_t| (slip) [N s/m].
 
         v_t tangential relative velocity [m/s]; jn ≥ 0 the step's normal impulse [N s/m]; mu [-];
-        m [kg/m]. Returns (j_tx, j_ty, slipping).
+        m [kg/m]. Returns (j_tx, j_ty).
         """
         vt = math.sqrt(vtx * vtx + vty * vty)
         limit = mu * jn
         if m * vt <= limit:
-            return -m * vtx, -m * vty, False
+            return -m * vtx, -m * vty
         k = limit / vt
-        return -k * vtx, -k * vty, True
+        return -k * vtx, -k * vty
 
     @njit(inline="always", cache=True)
     def friction_force(ftx, fty, vx, vy, nx, ny, fn, mu, m, dt, alpha_c):
@@ -149,5 +149,4 @@ def make_contact(F, homologous_temperature, reference_slip=False):
     return SimpleNamespace(tool_gap=tool_gap, friction_coefficient=friction_coefficient,
                            penalty_force=penalty_force, friction_force=friction_force,
                            rests_ahead=rests_ahead, tangential_slip=tangential_slip,
-                           slip_of=slip_of, approach_stop=approach_stop,
-                           friction_impulse=friction_impulse)
+                           approach_stop=approach_stop, friction_impulse=friction_impulse)

@@ -77,7 +77,7 @@ def make_contact_i(ph):
         vx, vy = s[VX, i] - speed, s[VY, i]            # relative to the tool
         vtx, vty = tangential_slip(vx, vy, nx, ny)
         mu = coefficient(s, iv, mat, friction, i, m_i)
-        jtx, jty, _ = friction_impulse(vtx, vty, mass * dvn, mu, mass)
+        jtx, jty = friction_impulse(vtx, vty, mass * dvn, mu, mass)
         jx, jy = mass * dvn * nx + jtx, mass * dvn * ny + jty
         wx, wy = vx + W * jx / mass, vy + W * jy / mass   # the velocity its work is at
         cont[WCON, i] -= jx * wx + jy * wy

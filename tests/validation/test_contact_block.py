@@ -44,8 +44,11 @@ def block(nx, ny, rake_deg, mu, fixed, speed, vx0=0.0, contact="penalty"):
                        speed=speed, contact_stiffness=ALPHA_C)
     friction = friction_laws(1, mu=mu, law=LAW_COULOMB)
     flags = np.full(n, FIXED_VELOCITY if fixed else 0, dtype=np.int64)
+    # the kinematic contact as cases run it, with the symplectic Euler scheme
     options = PhysicsOptions(conduction=False, plasticity=False, contact=True,
-                             contact_method=contact)
+                             contact_method=contact,
+                             integrator="symplectic_euler" if contact == "kinematic" else
+                             "predictor_corrector")
     scene = Scene("block", x, y, np.full(n, vx0), np.zeros(n), np.full(n, RHO),
                   np.full(n, RHO * DX * DX), np.full(n, 300.0), np.zeros(n, dtype=np.int64), flags,
                   np.zeros(n, dtype=np.int64), mat, num, (-40 * DX, -40 * DX, 40 * DX, 40 * DX),
